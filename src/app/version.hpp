@@ -1,0 +1,4 @@
+#pragma once
+namespace mpspd {
+const char* version();
+}

@@ -1,0 +1,53 @@
+#pragma once
+// A physics module advances one or more bodies in time: the MPS fluid with its
+// walls, a PD structure, a coupled fluid-structure pair. The driver (app/simulation)
+// owns the modules, calls them in case order each step, and handles everything
+// that is the same for all of them through the particle sets they expose:
+// output, probes, health checks and the per-particle part of checkpoints.
+#include <istream>
+#include <limits>
+#include <map>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "core/particle_set.hpp"
+#include "core/timers.hpp"
+
+namespace mpspd {
+
+/// Numbers a module reports: solver iterations, broken bonds, removed particles ...
+/// Summed over a run they go to summary.json; the driver logs them at output times.
+using Counters = std::map<std::string, double>;
+
+class Module {
+ public:
+  virtual ~Module() = default;
+  virtual std::string name() const = 0;
+
+  /// Particle sets this module owns, in the order they are written. Their fields
+  /// flagged kFieldOutput go to the VTU files, kFieldCheckpoint to checkpoints.
+  virtual std::vector<ParticleSet*> bodies() = 0;
+
+  /// Called once after construction, and again after a restart has loaded the
+  /// particle fields and load_state(): rebuild neighbour lists and derived data.
+  virtual void initialize(double time) {}
+
+  /// Largest step this module accepts now (CFL, PD stability); +inf if it has no limit.
+  virtual double stable_dt() const { return std::numeric_limits<double>::infinity(); }
+
+  /// Advances the module's bodies from `time` to `time + dt`. Throws RunError on failure.
+  virtual void advance(double time, double dt, PhaseTimers& timers) = 0;
+
+  /// Energy terms (J) at the current state, e.g. "fluid_kinetic". Written to energy.csv.
+  virtual void energies(std::map<std::string, double>& out) const {}
+
+  /// Counters accumulated since the start: summed into summary.json.
+  virtual void counters(Counters& out) const {}
+
+  /// State that is not a per-particle field (bond arrays, solver history, counters).
+  virtual void save_state(std::ostream& out) const {}
+  virtual void load_state(std::istream& in) {}
+};
+
+}  // namespace mpspd
