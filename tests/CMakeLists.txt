@@ -34,3 +34,9 @@ foreach(t ${py_tests})
   add_test(NAME py.${tname} COMMAND /usr/bin/python3 ${t} $<TARGET_FILE:mpspd> ${CMAKE_SOURCE_DIR})
   set_tests_properties(py.${tname} PROPERTIES LABELS py TIMEOUT 900)
 endforeach()
+
+# Helper for tests/py/test_vtu_roundtrip.py: writes a VTU series with known fields
+# (the Python test finds it as <folder of mpspd>/tests/vtu_sample_writer).
+add_executable(vtu_sample_writer io/vtu_sample_writer.cpp)
+target_link_libraries(vtu_sample_writer PRIVATE mpspd_io)
+set_target_properties(vtu_sample_writer PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)

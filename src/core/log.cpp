@@ -7,10 +7,10 @@ Log& Log::instance() {
   return log;
 }
 
-void Log::open_file(const std::string& path) {
+void Log::open_file(const std::string& path, bool append) {
   std::lock_guard lock(mutex_);
   if (file_) std::fclose(file_);
-  file_ = std::fopen(path.c_str(), "w");
+  file_ = std::fopen(path.c_str(), append ? "a" : "w");
 }
 
 void Log::close_file() {

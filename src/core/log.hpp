@@ -14,7 +14,7 @@ enum class LogLevel { debug, info, warn, error };
 class Log {
  public:
   static Log& instance();
-  void open_file(const std::string& path);
+  void open_file(const std::string& path, bool append = false);
   void close_file();
   void set_console_level(LogLevel l) { console_level_ = l; }
   void write(LogLevel level, const std::string& msg);

@@ -20,6 +20,17 @@ namespace mpspd {
 /// Summed over a run they go to summary.json; the driver logs them at output times.
 using Counters = std::map<std::string, double>;
 
+/// Case-wide settings every module may need, read by the driver from the case's top level.
+struct GlobalSettings {
+  Vec3 gravity{0, 0, -9.81};
+  Aabb domain;             // particles must stay inside (the run stops or removes them otherwise)
+  double dt = 0;           // fixed time step (s); 0 = each step takes min(stable_dt) of the modules
+  double dt_max = 0;       // upper bound on an adaptive step (0 = none)
+  double cfl = 0.5;        // Courant number for adaptive steps
+  double end_time = 0;     // simulated end time (s)
+  int threads = 1;         // OpenMP threads in use
+};
+
 class Module {
  public:
   virtual ~Module() = default;
@@ -44,6 +55,12 @@ class Module {
 
   /// Counters accumulated since the start: summed into summary.json.
   virtual void counters(Counters& out) const {}
+
+  /// Memory held besides the particle fields (neighbour lists, bonds, matrices), in bytes.
+  virtual std::size_t memory_bytes() const { return 0; }
+
+  /// A few lines describing the module's setup for `mpspd check` (spacings, model, solver).
+  virtual std::vector<std::string> describe() const { return {}; }
 
   /// State that is not a per-particle field (bond arrays, solver history, counters).
   virtual void save_state(std::ostream& out) const {}

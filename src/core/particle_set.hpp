@@ -40,6 +40,9 @@ class ParticleSet {
   explicit ParticleSet(std::string name = "");
 
   const std::string& name() const { return name_; }
+  /// Lattice spacing of the body (m): probes and output use it as the particle size.
+  double spacing() const { return spacing_; }
+  void set_spacing(double dp) { spacing_ = dp; }
   std::size_t size() const { return n_; }
   std::size_t owned() const { return n_owned_; }
 
@@ -83,6 +86,10 @@ class ParticleSet {
   /// Removes the particles whose keep[i] is 0, preserving the order of the others.
   std::size_t compact(const std::vector<std::uint8_t>& keep);
 
+  /// The id the next appended particle gets (saved in checkpoints).
+  std::int32_t next_id() const { return next_id_; }
+  void set_next_id(std::int32_t id) { next_id_ = id; }
+
   /// Axis-aligned bounds of the owned particles (empty box at the origin if none).
   Aabb bounds() const;
   /// Bytes held by the fields (capacity), for memory estimates.
@@ -90,6 +97,7 @@ class ParticleSet {
 
  private:
   std::string name_;
+  double spacing_ = 0;
   std::size_t n_ = 0, n_owned_ = 0;
   std::int32_t next_id_ = 0;
   std::vector<RealField> reals_;

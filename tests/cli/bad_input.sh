@@ -1,0 +1,60 @@
+#!/usr/bin/env bash
+# Bad input gives exit status 1 and a message naming the file, line and key.
+# usage: bad_input.sh MPSPD SOURCE_DIR
+set -u
+mpspd=$1
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+fails=0
+
+expect() {  # expect NAME EXIT_CODE PATTERN -- ARGS...
+  local name=$1 code=$2 pattern=$3
+  shift 4
+  out=$("$mpspd" "$@" 2>&1)
+  rc=$?
+  if [ "$rc" -ne "$code" ] || ! grep -qF -- "$pattern" <<<"$out"; then
+    echo "FAIL $name: exit $rc (want $code), output:"
+    echo "$out" | sed 's/^/    /'
+    echo "    (wanted to see: $pattern)"
+    fails=$((fails + 1))
+  else
+    echo "ok   $name: $(head -1 <<<"$out")"
+  fi
+}
+
+base='name: t
+domain: {min: [0, 0, 0], max: [1, 1, 1]}
+'
+printf '%stime:\n  end: 1.0\n  dtt: 0.001\n' "$base" >"$tmp/misspelt.yaml"
+expect misspelt-key 1 "misspelt.yaml:5: key 'time.dtt': unknown key (did you mean 'dt'?)" -- check "$tmp/misspelt.yaml"
+
+printf '%stime:\n  end: soon\n' "$base" >"$tmp/type.yaml"
+expect wrong-type 1 "type.yaml:4: key 'time.end': expected a number, got 'soon'" -- check "$tmp/type.yaml"
+
+printf 'name: t\ntime: {end: 1}\n' >"$tmp/missing.yaml"
+expect missing-key 1 "key 'domain': required key is missing" -- check "$tmp/missing.yaml"
+
+printf '%stime: {end: 1, dt: -0.001}\n' "$base" >"$tmp/negative.yaml"
+expect non-positive 1 "negative.yaml:3: key 'time.dt': must be positive" -- check "$tmp/negative.yaml"
+
+: >"$tmp/empty.yaml"
+expect empty-file 1 "empty.yaml: case file is empty" -- check "$tmp/empty.yaml"
+
+expect no-file 1 "nothere.yaml: case file does not exist" -- check "$tmp/nothere.yaml"
+
+printf '%stime: {end: 1}\nfoo: [1, 2\n' "$base" >"$tmp/syntax.yaml"
+expect bad-yaml 1 "syntax.yaml:5: not valid YAML" -- check "$tmp/syntax.yaml"
+
+printf '%stime: {end: 1}\n' "$base" >"$tmp/ok.yaml"
+expect set-misspelt 1 "(--set time.ned): key 'time.ned': unknown key (did you mean 'end'?)" -- check "$tmp/ok.yaml" --set time.ned=2
+expect set-type 1 "(--set time.end): key 'time.end': expected a number" -- check "$tmp/ok.yaml" --set time.end=abc
+expect nothing 1 "nothing to simulate" -- check "$tmp/ok.yaml"
+expect bad-option 1 "" -- run "$tmp/ok.yaml" --no-such-option
+expect help 0 "Exit status" -- --help
+expect version 0 "mpspd " -- --version
+
+if [ "$fails" -ne 0 ]; then
+  echo "$fails checks failed"
+  exit 1
+fi
+echo "all bad-input checks passed"
