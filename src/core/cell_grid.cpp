@@ -8,14 +8,17 @@ void CellGrid::build(const double* x, const double* y, const double* z, std::siz
                      std::size_t max_cells) {
   if (!(cell > 0)) throw std::invalid_argument("CellGrid: cell size must be positive");
   const Vec3 ext = box.size();
+  if (!std::isfinite(ext.x) || !std::isfinite(ext.y) || !std::isfinite(ext.z))
+    throw std::invalid_argument("CellGrid: the box must be finite");
   h_ = cell;
-  auto dims = [&](double h) {
-    nx_ = std::max(1, int(std::ceil(ext.x / h)) + 1);
-    ny_ = std::max(1, int(std::ceil(ext.y / h)) + 1);
-    nz_ = std::max(1, int(std::ceil(ext.z / h)) + 1);
-  };
-  dims(h_);
-  while (std::size_t(nx_) * ny_ * nz_ > max_cells) dims(h_ *= 1.25);
+  // Cells per axis, in floating point so that a huge box over a tiny cell cannot
+  // overflow an int before the grid is coarsened.
+  auto per_axis = [](double e, double h) { return std::max(1.0, std::ceil(e / h) + 1); };
+  auto total = [&](double h) { return per_axis(ext.x, h) * per_axis(ext.y, h) * per_axis(ext.z, h); };
+  while (total(h_) > double(max_cells)) h_ *= 1.25;
+  nx_ = int(per_axis(ext.x, h_));
+  ny_ = int(per_axis(ext.y, h_));
+  nz_ = int(per_axis(ext.z, h_));
   inv_h_ = 1.0 / h_;
   lo_ = box.lo;
 
@@ -31,7 +34,13 @@ void CellGrid::build(const double* x, const double* y, const double* z, std::siz
   for (std::size_t c = 0; c < ncell; ++c) start_[c + 1] += start_[c];
   sorted_.resize(n);
   cursor_.assign(start_.begin(), start_.end() - 1);
-  for (std::size_t i = 0; i < n; ++i) sorted_[cursor_[cell_of_[i]]++] = std::uint32_t(i);
+  bool identity = true;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::uint32_t k = cursor_[cell_of_[i]]++;
+    sorted_[k] = std::uint32_t(i);
+    identity &= (k == i);
+  }
+  identity_ = identity;
 }
 
 }  // namespace mpspd
