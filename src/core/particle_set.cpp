@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <limits>
+#include <omp.h>
 #include <stdexcept>
 
 namespace mpspd {
@@ -60,25 +61,40 @@ int ParticleSet::find_int(const std::string& name) const {
 }
 
 void ParticleSet::permute(const std::vector<std::uint32_t>& perm) {
+  // One task per component array, spread over the threads: a single parallel region
+  // instead of a barrier per array. Each thread gathers into its own scratch buffer and
+  // swaps it with the array, so the buffers are reused and nothing is allocated once
+  // they have reached the set's size.
   const std::size_t n = n_;
-  scratch_real_.resize(n);
-  scratch_int_.resize(n);
+  std::vector<std::vector<double>*>& reals = task_reals_;
+  reals.clear();
   for (auto& f : reals_)
-    for (auto& c : f.comp) {
-      double* s = scratch_real_.data();
-      const double* src = c.data();
-#pragma omp parallel for schedule(static)
-      for (std::size_t i = 0; i < n; ++i) s[i] = src[perm[i]];
-      c.swap(scratch_real_);
-      scratch_real_.resize(n);
+    for (auto& c : f.comp) reals.push_back(&c);
+  std::vector<std::vector<std::int32_t>*>& ints = task_ints_;
+  ints.clear();
+  for (auto& f : ints_) ints.push_back(&f.data);
+  const int nthreads = omp_get_max_threads();
+  if (int(scratch_real_.size()) < nthreads) scratch_real_.resize(nthreads), scratch_int_.resize(nthreads);
+  const std::size_t ntasks = reals.size() + ints.size();
+#pragma omp parallel
+  {
+    const int t = omp_get_thread_num();
+#pragma omp for schedule(dynamic, 1)
+    for (std::size_t k = 0; k < ntasks; ++k) {
+      if (k < reals.size()) {
+        std::vector<double>& src = *reals[k];
+        std::vector<double>& dst = scratch_real_[t];
+        dst.resize(n);
+        for (std::size_t i = 0; i < n; ++i) dst[i] = src[perm[i]];
+        src.swap(dst);
+      } else {
+        std::vector<std::int32_t>& src = *ints[k - reals.size()];
+        std::vector<std::int32_t>& dst = scratch_int_[t];
+        dst.resize(n);
+        for (std::size_t i = 0; i < n; ++i) dst[i] = src[perm[i]];
+        src.swap(dst);
+      }
     }
-  for (auto& f : ints_) {
-    std::int32_t* s = scratch_int_.data();
-    const std::int32_t* src = f.data.data();
-#pragma omp parallel for schedule(static)
-    for (std::size_t i = 0; i < n; ++i) s[i] = src[perm[i]];
-    f.data.swap(scratch_int_);
-    scratch_int_.resize(n);
   }
 }
 

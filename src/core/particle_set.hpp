@@ -103,8 +103,11 @@ class ParticleSet {
   std::vector<RealField> reals_;
   std::vector<IntField> ints_;
   int pos_ = -1, id_ = -1;
-  std::vector<double> scratch_real_;
-  std::vector<std::int32_t> scratch_int_;
+  // Per-thread gather buffers and task lists of permute(), kept to avoid reallocation.
+  std::vector<std::vector<double>> scratch_real_;
+  std::vector<std::vector<std::int32_t>> scratch_int_;
+  std::vector<std::vector<double>*> task_reals_;
+  std::vector<std::vector<std::int32_t>*> task_ints_;
 };
 
 }  // namespace mpspd
