@@ -1,0 +1,22 @@
+# Collapse of a water column (a = 0.146 m wide, 2a high) along a dry floor, in the
+# 0.584 m tank of the paper's section 3.3.4 without the baffle; the surge front against
+# Martin and Moyce (1952). Validation: validation/mps/column.py.
+name: dam_break_column
+description: Dam break of a 0.146 x 0.292 m column in a 0.584 m long, 0.06 m wide tank (MPS fluid)
+domain: {min: [-0.05, -0.05, -0.05], max: [0.65, 0.11, 0.6]}
+gravity: [0, 0, -9.81]
+time: {end: 0.3, cfl: 0.5, dt_max: 1.0e-3}
+output: {interval: 0.05, probe_interval: 0.0025}
+fluid:
+  spacing: 0.004
+  density: 1000
+  viscosity: 8.9e-5          # the paper's Table 9 value
+  regions:
+    - box: {min: [0, 0, 0], max: [0.146, 0.06, 0.292]}
+  walls:
+    - tank: {min: [0, 0, 0], max: [0.584, 0.06, 0.32], open_top: true}
+      layers: 3
+  ppe: {gamma: 0.01, tolerance: 1.0e-5, preconditioner: jacobi}
+  escape: remove
+probes:
+  - {name: front, kind: front, body: fluid, axis: x, origin: 0.0}

@@ -1,0 +1,23 @@
+# Still water 0.3 m deep in a closed 0.2 x 0.2 m tank: after the start-up transient the
+# pressure is hydrostatic, p = rho g (h - z). Validation: validation/mps/hydrostatic.py.
+name: hydrostatic_tank
+description: Still water 0.3 m deep in a closed 0.2 x 0.2 x 0.4 m tank (MPS fluid)
+domain: {min: [-0.05, -0.05, -0.05], max: [0.25, 0.25, 0.45]}
+gravity: [0, 0, -9.81]
+time: {end: 0.6, cfl: 0.5, dt_max: 2.0e-3}
+output: {interval: 0.1, probe_interval: 0.004}
+fluid:
+  spacing: 0.01
+  density: 1000
+  viscosity: 8.9e-4
+  regions:
+    - box: {min: [0, 0, 0], max: [0.2, 0.2, 0.3]}
+  walls:
+    - tank: {min: [0, 0, 0], max: [0.2, 0.2, 0.4], open_top: false}
+      layers: 3
+  ppe: {gamma: 0.01, tolerance: 1.0e-6, preconditioner: jacobi}
+  escape: stop
+probes:
+  - {name: p_bottom, kind: field, body: fluid, field: pressure, at: [0.1, 0.1, 0.02]}
+  - {name: p_mid, kind: field, body: fluid, field: pressure, at: [0.1, 0.1, 0.15]}
+  - {name: H_centre, kind: height, body: fluid, at: [0.1, 0.1]}

@@ -1,0 +1,40 @@
+# Three-point bending of an ice beam (paper section 3.2.4, Table 5; Xue et al. 2018):
+# 0.65 (x) x 0.07 (y) x 0.07 (z) m on two rigid cylindrical supports 0.6 m apart,
+# loaded at mid-span from above by a rigid cylinder moving down at V_L = 0.01 m/s
+# (0.005 and 0.02 with --set structures.0.contacts.2.velocity=[0,0,-0.02]).
+# Supports and loading point are frictionless penalty contacts (docs/pd.md); they
+# sit on particle columns (x = 0.0225, 0.3225, 0.6225) so that they touch the
+# beam at t = 0. Experiment: peak force 1128 N. No damping (as in the paper).
+# Validation: validation/pd/ice_beam.py.
+name: ice_beam_3pb
+description: Three-point bending of an ice beam to fracture (OSB-PD, rigid contacts)
+domain: {min: [-0.1, -0.1, -0.3], max: [0.75, 0.2, 0.2]}
+gravity: [0, 0, -9.81]
+time: {end: 0.06}
+output: {interval: 0.005, probe_interval: 2.0e-5}
+structures:
+  - name: ice
+    model: osb
+    spacing: 5.0e-3
+    horizon_factor: 3.015
+    time_step: 2.0e-6
+    material:
+      density: 900
+      youngs_modulus: 6.83e9
+      poisson_ratio: 0.3
+      fracture_energy: 19.0
+      critical_stretch: 3.9e-4
+    shape: {box: {min: [0, 0, 0], max: [0.65, 0.07, 0.07]}}
+    contacts:
+      - name: support_left
+        shape: {cylinder: {base: [0.0225, -0.01, -0.01], axis: [0, 1, 0], radius: 0.01, length: 0.09}}
+      - name: support_right
+        shape: {cylinder: {base: [0.6225, -0.01, -0.01], axis: [0, 1, 0], radius: 0.01, length: 0.09}}
+      - name: loader
+        shape: {cylinder: {base: [0.3225, -0.01, 0.08], axis: [0, 1, 0], radius: 0.01, length: 0.09}}
+        velocity: [0, 0, -0.01]
+probes:
+  # the loader's force on the beam: the contact forces on the top particles under it
+  - {name: load_force, kind: sum, body: ice, field: force, component: z,
+     region: {box: {min: [0.29, -0.01, 0.055], max: [0.355, 0.08, 0.08]}}}
+  - {name: load_disp, kind: displacement, body: ice, component: z, at: [0.3225, 0.035, 0.07]}

@@ -1,0 +1,120 @@
+#include "coupling/transfer.hpp"
+
+#include <cmath>
+
+#include "contact/particles.hpp"
+
+namespace mpspd::coupling {
+
+void interpolate(const InterfaceMap& m, const double* const* src, double* const* dst, int ncomp) {
+  const std::uint32_t* start = m.row_start.data();
+  const std::uint32_t* col = m.col.data();
+  const double* w = m.weight.data();
+  if (ncomp == 3) {  // the common case: one pass over each row for all three components
+    const double *s0 = src[0], *s1 = src[1], *s2 = src[2];
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < m.n_rows; ++i) {
+      double a = 0, b = 0, c = 0;
+      for (std::uint32_t k = start[i]; k < start[i + 1]; ++k) {
+        const std::uint32_t j = col[k];
+        a += w[k] * s0[j], b += w[k] * s1[j], c += w[k] * s2[j];
+      }
+      dst[0][i] = a, dst[1][i] = b, dst[2][i] = c;
+    }
+    return;
+  }
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < m.n_rows; ++i)
+    for (int c = 0; c < ncomp; ++c) {
+      double s = 0;
+      for (std::uint32_t k = start[i]; k < start[i + 1]; ++k) s += w[k] * src[c][col[k]];
+      dst[c][i] = s;
+    }
+}
+
+void distribute(const InterfaceMap& m, const double* const* src, double* const* dst, int ncomp) {
+  const std::uint32_t* start = m.col_start.data();
+  const std::uint32_t* row = m.row.data();
+  const double* w = m.col_weight.data();
+  if (ncomp == 3) {
+    const double *s0 = src[0], *s1 = src[1], *s2 = src[2];
+#pragma omp parallel for schedule(static)
+    for (std::size_t a = 0; a < m.n_cols; ++a) {
+      double x = 0, y = 0, z = 0;
+      for (std::uint32_t k = start[a]; k < start[a + 1]; ++k) {
+        const std::uint32_t i = row[k];
+        x += w[k] * s0[i], y += w[k] * s1[i], z += w[k] * s2[i];
+      }
+      dst[0][a] = x, dst[1][a] = y, dst[2][a] = z;
+    }
+    return;
+  }
+#pragma omp parallel for schedule(static)
+  for (std::size_t a = 0; a < m.n_cols; ++a)
+    for (int c = 0; c < ncomp; ++c) {
+      double s = 0;
+      for (std::uint32_t k = start[a]; k < start[a + 1]; ++k) s += w[k] * src[c][row[k]];
+      dst[c][a] = s;
+    }
+}
+
+Vec3 pressure_forces(std::size_t n, const double* p, const std::int32_t* type, const double* const nrm[3], double dS,
+                     double* const f[3], std::vector<Vec3>& scratch) {
+  return contact::ordered_sum(n, scratch, [&](std::size_t i) {
+    const double s = type[i] == 1 ? -p[i] * dS : 0.0;
+    const Vec3 fi{s * nrm[0][i], s * nrm[1][i], s * nrm[2][i]};
+    f[0][i] = fi.x, f[1][i] = fi.y, f[2][i] = fi.z;
+    return fi;
+  });
+}
+
+void structural_normals(const InterfaceMap& m, const double* const g[3], double* const nrm[3]) {
+  interpolate(m, g, nrm, 3);
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < m.n_rows; ++i) {
+    const Vec3 v = normalized({nrm[0][i], nrm[1][i], nrm[2][i]});
+    nrm[0][i] = v.x, nrm[1][i] = v.y, nrm[2][i] = v.z;
+  }
+}
+
+void move_structural_particles(const InterfaceMap& m, const double* const X[3], const double* const u[3],
+                               const double* const v[3], double* const x[3], double* const vel[3]) {
+  interpolate(m, u, x, 3);
+  interpolate(m, v, vel, 3);
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < m.n_rows; ++i)
+    for (int c = 0; c < 3; ++c) x[c][i] += X[c][i];
+}
+
+void structural_indicator(const InterfaceMap& m, const double* const g[3], double* indicator) {
+  const std::uint32_t* start = m.row_start.data();
+  const std::uint32_t* col = m.col.data();
+  const double* w = m.weight.data();
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < m.n_rows; ++i) {
+    Vec3 s;
+    for (std::uint32_t k = start[i]; k < start[i + 1]; ++k)
+      s += w[k] * Vec3{g[0][col[k]], g[1][col[k]], g[2][col[k]]};
+    indicator[i] = norm(s);
+  }
+}
+
+std::size_t update_structural_types(const InterfaceMap& m, const double* const g[3], const double* ref,
+                                    const std::int32_t* layer, double threshold, std::int32_t* type) {
+  std::size_t changed = 0;
+  const std::uint32_t* start = m.row_start.data();
+  const std::uint32_t* col = m.col.data();
+  const double* w = m.weight.data();
+#pragma omp parallel for schedule(static) reduction(+ : changed)
+  for (std::size_t i = 0; i < m.n_rows; ++i) {
+    Vec3 s;
+    for (std::uint32_t k = start[i]; k < start[i + 1]; ++k)
+      s += w[k] * Vec3{g[0][col[k]], g[1][col[k]], g[2][col[k]]};
+    const std::int32_t t = (layer[i] <= 1 || norm(s) - ref[i] > threshold) ? 1 : 2;
+    changed += t != type[i];
+    type[i] = t;
+  }
+  return changed;
+}
+
+}  // namespace mpspd::coupling

@@ -1,0 +1,452 @@
+#include "mps/mps_solver.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <limits>
+
+#include "core/cell_sort.hpp"
+#include "core/error.hpp"
+#include "core/log.hpp"
+#include "mps/operators.hpp"
+
+namespace mpspd::mps {
+
+MpsSolver::MpsSolver(const MpsParams& p) : prm_(p) {
+  if (!(p.dp > 0)) throw InputError("MPS: particle spacing must be positive");
+  kp_ = lattice_constants(p.dp, p.re_pnd * p.dp);
+  kl_ = lattice_constants(p.dp, p.re_lap * p.dp);
+  f_vel_ = fluid_.add_real("velocity", 3);
+  f_p_ = fluid_.add_real("pressure", 1);
+  f_pnd_ = fluid_.add_real("pnd", 1, kFieldOutput);
+  f_surf_ = fluid_.add_int("surface", kFieldOutput);
+  w_vel_ = walls_.add_real("velocity", 3);
+  w_p_ = walls_.add_real("pressure", 1);
+  w_type_ = walls_.add_int("type");
+  w_layer_ = walls_.add_int("layer");
+  w_ppe_ = walls_.add_real("ppe_pressure", 1, kFieldCheckpoint);
+  w_pnd_ = walls_.add_real("pnd", 1, kFieldOutput);
+  solver_ = make_pressure_solver(p.solver, p.preconditioner);
+}
+
+void MpsSolver::add_fluid(const std::vector<Vec3>& pts) {
+  for (const Vec3& q : pts) fluid_.append(q);
+}
+
+void MpsSolver::add_walls(const std::vector<Vec3>& pts, const std::vector<int>& layer) {
+  for (std::size_t k = 0; k < pts.size(); ++k) {
+    const std::size_t i = walls_.append(pts[k]);
+    walls_.integer(w_layer_)[i] = layer[k];
+    walls_.integer(w_type_)[i] = layer[k] <= 1 ? kWall : kDummy;
+  }
+}
+
+void MpsSolver::initialize() {
+  lists_valid_ = false;
+  // Search box: the domain and everything in it; points outside fall in border cells.
+  box_ = prm_.domain;
+  for (const ParticleSet* s : {&fluid_, &walls_})
+    if (s->size()) {
+      const Aabb b = s->bounds();
+      box_.lo = cwise_min(box_.lo, b.lo), box_.hi = cwise_max(box_.hi, b.hi);
+    }
+  // Each dummy's nearest wall particle (ties: lower index), for wall_pressure: ppe.
+  const std::size_t nw = walls_.size();
+  src_.assign(nw, -1);
+  if (nw) {
+    CellGrid g;
+    const std::int32_t* layer = walls_.integer(w_layer_);
+    const double r = 4.0 * prm_.dp * std::max(1, *std::max_element(layer, layer + nw));
+    g.build(walls_.x(), walls_.y(), walls_.z(), nw, r, walls_.bounds());
+    const std::int32_t* type = walls_.integer(w_type_);
+#pragma omp parallel for schedule(static)
+    for (std::int64_t i = 0; i < std::int64_t(nw); ++i) {
+      if (type[i] != kDummy) continue;
+      const Vec3 p = walls_.position(i);
+      double best = std::numeric_limits<double>::infinity();
+      g.for_each_candidate(p, r, [&](std::uint32_t j) {
+        if (type[j] != kWall) return;
+        const double d = norm2(walls_.position(j) - p);
+        if (d < best || (d == best && std::int32_t(j) < src_[i])) best = d, src_[i] = std::int32_t(j);
+      });
+    }
+  }
+}
+
+void MpsSolver::gather() {
+  const std::size_t nf = fluid_.size(), nw = walls_.size(), n = nf + nw;
+  c_.resize(n);
+  c_.n_fluid = nf;
+  const double *fu = fluid_.real(f_vel_, 0), *fv = fluid_.real(f_vel_, 1), *fw = fluid_.real(f_vel_, 2);
+  const double *wu = walls_.real(w_vel_, 0), *wv = walls_.real(w_vel_, 1), *ww = walls_.real(w_vel_, 2);
+  const std::int32_t* type = walls_.integer(w_type_);
+#pragma omp parallel for schedule(static)
+  for (std::int64_t i = 0; i < std::int64_t(nf); ++i) {
+    c_.x[i] = fluid_.x()[i], c_.y[i] = fluid_.y()[i], c_.z[i] = fluid_.z()[i];
+    c_.u[i] = fu[i], c_.v[i] = fv[i], c_.w[i] = fw[i];
+    c_.kind[i] = kFluid;
+  }
+#pragma omp parallel for schedule(static)
+  for (std::int64_t i = 0; i < std::int64_t(nw); ++i) {
+    const std::size_t k = nf + i;
+    c_.x[k] = walls_.x()[i], c_.y[k] = walls_.y()[i], c_.z[k] = walls_.z()[i];
+    c_.u[k] = wu[i], c_.v[k] = wv[i], c_.w[k] = ww[i];
+    c_.kind[k] = std::uint8_t(type[i]);
+  }
+}
+
+// Verlet lists: built with radius r_lap + skin at the reference positions and kept while no
+// particle has moved more than skin/2 since (so every pair within r_lap is still listed).
+// Rows: all fluid particles, then the wall particles with a fluid particle in their list
+// (candidates; each step decides which are wet). Each row is sorted by index, so the
+// sums over a row, and with them the results, do not depend on when the list was built:
+// a restarted run rebuilds its lists at other steps and still matches bit for bit.
+void MpsSolver::ensure_lists(PhaseTimers& timers) {
+  const std::size_t nf = c_.n_fluid, n = c_.size();
+  const double skin = prm_.skin * prm_.dp;
+  if (lists_valid_ && list_n_ == n && list_nf_ == nf) {
+    double d2 = 0;
+#pragma omp parallel for schedule(static) reduction(max : d2)
+    for (std::int64_t i = 0; i < std::int64_t(n); ++i) {
+      const double dx = c_.x[i] - xref_[i], dy = c_.y[i] - yref_[i], dz = c_.z[i] - zref_[i];
+      d2 = std::max(d2, dx * dx + dy * dy + dz * dz);
+    }
+    if (4.0 * d2 <= skin * skin) return;
+  }
+  auto timer = timers.scope("mps.neighbours");
+  const double radius = kl_.re + skin;
+  grid_.build(c_.x.data(), c_.y.data(), c_.z.data(), n, 0.5 * radius, box_);
+  rows_.resize(nf);
+  for (std::size_t i = 0; i < nf; ++i) rows_[i] = std::uint32_t(i);
+  search_rows(grid_, c_, rows_.data(), 0, nf, radius, wide_);
+  active_.assign(n, 0);
+#pragma omp parallel for schedule(static)
+  for (std::int64_t e = 0; e < std::int64_t(wide_.index.size()); ++e) {
+    const std::uint32_t j = wide_.index[e];
+    if (c_.kind[j] == kWall) std::atomic_ref<std::uint8_t>(active_[j]).store(1, std::memory_order_relaxed);
+  }
+  for (std::size_t j = nf; j < n; ++j)
+    if (active_[j]) rows_.push_back(std::uint32_t(j));
+  search_rows(grid_, c_, rows_.data(), nf, rows_.size(), radius, wide_);
+#pragma omp parallel for schedule(dynamic, 256)
+  for (std::int64_t k = 0; k < std::int64_t(rows_.size()); ++k)
+    std::sort(wide_.index.begin() + wide_.start[k], wide_.index.begin() + wide_.start[k + 1]);
+  xref_ = c_.x, yref_ = c_.y, zref_ = c_.z;
+  lists_valid_ = true;
+  list_n_ = n, list_nf_ = nf;
+  ++tot_.list_builds;
+}
+
+bool MpsSolver::has_fluid_within(std::size_t k, double r) const {
+  const std::uint32_t i = rows_[k];
+  const double r2 = r * r;
+  for (std::uint32_t e = wide_.start[k]; e < wide_.start[k + 1]; ++e) {
+    const std::uint32_t j = wide_.index[e];
+    if (j >= c_.n_fluid) return false;  // rows are sorted: the fluid comes first
+    const double dx = c_.x[j] - c_.x[i], dy = c_.y[j] - c_.y[i], dz = c_.z[j] - c_.z[i];
+    if (dx * dx + dy * dy + dz * dz < r2) return true;
+  }
+  return false;
+}
+
+void MpsSolver::step(double dt, PhaseTimers& timers) {
+  const double rho = prm_.density, nu = prm_.viscosity / rho;
+  const Vec3 g = prm_.gravity;
+  const double r_lap = kl_.re;
+  if (tot_.steps % std::max(1, prm_.sort_interval) == 0 && fluid_.size()) {
+    auto s = timers.scope("mps.sort");
+    sort_by_cell(fluid_, 0.5 * r_lap, box_, sort_grid_);
+    lists_valid_ = false;
+  }
+  gather();
+  const std::size_t nf = c_.n_fluid;
+  ensure_lists(timers);  // valid at r^n (viscosity)
+  // Predictor: u* = u + dt (nu lap u + g), r* = r + dt u*.
+  us_.resize(nf), vs_.resize(nf), ws_.resize(nf), lx_.resize(nf), ly_.resize(nf), lz_.resize(nf);
+  {
+    auto s = timers.scope("mps.predictor");
+    if (nu > 0)
+      vector_laplacian(c_, rows_.data(), wide_, kl_, c_.u.data(), c_.v.data(), c_.w.data(), lx_.data(), ly_.data(),
+                       lz_.data(), nf);
+    else
+      std::fill(lx_.begin(), lx_.end(), 0.0), std::fill(ly_.begin(), ly_.end(), 0.0),
+          std::fill(lz_.begin(), lz_.end(), 0.0);
+#pragma omp parallel for schedule(static)
+    for (std::int64_t i = 0; i < std::int64_t(nf); ++i) {
+      us_[i] = c_.u[i] + dt * (nu * lx_[i] + g.x);
+      vs_[i] = c_.v[i] + dt * (nu * ly_[i] + g.y);
+      ws_[i] = c_.w[i] + dt * (nu * lz_[i] + g.z);
+      c_.u[i] = us_[i], c_.v[i] = vs_[i], c_.w[i] = ws_[i];
+      c_.x[i] += dt * us_[i], c_.y[i] += dt * vs_[i], c_.z[i] += dt * ws_[i];
+    }
+  }
+  ensure_lists(timers);  // and at r*
+  const std::size_t nr = rows_.size();
+  {
+    auto s = timers.scope("mps.pnd_surface");
+    filter_list(c_, rows_.data(), wide_, kp_.re, narrow_);
+    pnd_.resize(nr), fmag_.resize(nr), div_.resize(nr), dirichlet_.resize(nr);
+    number_density(c_, rows_.data(), narrow_, kp_.re, pnd_.data());
+    asymmetry(c_, rows_.data(), narrow_, kp_, fmag_.data(), nf);
+    divergence(c_, rows_.data(), narrow_, kp_, c_.u.data(), c_.v.data(), c_.w.data(), div_.data());
+#pragma omp parallel for schedule(static)
+    for (std::int64_t k = 0; k < std::int64_t(nr); ++k) {
+      bool surf = pnd_[k] < prm_.beta * kp_.n0;
+      if (std::size_t(k) < nf) surf = surf || fmag_[k] > prm_.alpha * kp_.f0;
+      else surf = surf || !has_fluid_within(k, r_lap);  // a dry wall particle: p = 0, no unknown
+      dirichlet_[k] = surf;
+    }
+  }
+  // PPE: A p = -b with b = (1 - gamma) rho/dt div u* - gamma rho/dt^2 (n* - n0)/n0.
+  {
+    auto s = timers.scope("mps.ppe_assemble");
+    unknown_of_point_.assign(c_.size(), -1);
+    row_of_unknown_.clear();
+    for (std::size_t k = 0; k < nr; ++k)
+      if (!dirichlet_[k]) {
+        unknown_of_point_[rows_[k]] = std::int32_t(row_of_unknown_.size());
+        row_of_unknown_.push_back(std::uint32_t(k));
+      }
+    const std::size_t nu_ = row_of_unknown_.size();
+    rhs_.resize(nu_), sol_.resize(nu_);
+    const double* fp = fluid_.real(f_p_);
+    const double* wpp = walls_.real(w_ppe_);
+    const double n0 = kp_.n0;
+#pragma omp parallel for schedule(static)
+    for (std::int64_t u = 0; u < std::int64_t(nu_); ++u) {
+      const std::uint32_t k = row_of_unknown_[u], i = rows_[k];
+      const double b = (1 - prm_.gamma) * rho / dt * div_[k] - prm_.gamma * rho / (dt * dt) * (pnd_[k] - n0) / n0;
+      rhs_[u] = -b;
+      sol_[u] = i < nf ? fp[i] : wpp[i - nf];  // warm start from the last pressure
+    }
+    PpeInputs in;
+    in.lap = &kl_;
+    in.rows = rows_.data();
+    in.list = &wide_;
+    in.unknown_of_point = unknown_of_point_.data();
+    in.diagonal_shift = rho * prm_.compressibility / (dt * dt);
+    in.wall_wall = prm_.wall_wall_coupling;
+    assemble_ppe(c_, in, row_of_unknown_, a_);
+  }
+  SolveStats st;
+  {
+    auto s = timers.scope("mps.ppe_solve");
+    st = solver_->solve(a_, rhs_, sol_, prm_.tolerance, prm_.max_iterations);
+  }
+  tot_.ppe_iterations += st.iterations;
+  tot_.last_iterations = st.iterations;
+  tot_.last_residual = st.residual;
+  tot_.last_unknowns = std::int64_t(row_of_unknown_.size());
+  tot_.ppe_residual_max = std::max(tot_.ppe_residual_max, st.residual);
+  if (!st.converged || !std::isfinite(st.residual)) {
+    ++tot_.ppe_nonconverged;
+    if (prm_.stop_on_nonconvergence || !std::isfinite(st.residual))
+      throw RunError(fmt::format("MPS: pressure solve failed at step {}: {} iterations, residual {:.3e}",
+                                 tot_.steps, st.iterations, st.residual));
+    log_warn("MPS: pressure solve did not converge at step {}: {} iterations, relative residual {:.3e}",
+             tot_.steps, st.iterations, st.residual);
+  }
+  // Corrector: u = u* - dt/rho grad p, r = r* + dt (u - u*).
+  {
+    auto timer = timers.scope("mps.corrector");
+    scatter_pressure(sol_);
+    gx_.resize(nf), gy_.resize(nf), gz_.resize(nf);
+    gradient(c_, rows_.data(), narrow_, kp_, c_.p.data(), gx_.data(), gy_.data(), gz_.data(), nf,
+             prm_.difference_gradient);
+    double *x = fluid_.x(), *y = fluid_.y(), *z = fluid_.z();
+    double *fu = fluid_.real(f_vel_, 0), *fv = fluid_.real(f_vel_, 1), *fw = fluid_.real(f_vel_, 2);
+    double* fpnd = fluid_.real(f_pnd_);
+    std::int32_t* fs = fluid_.integer(f_surf_);
+    const double s = dt / rho;
+#pragma omp parallel for schedule(static)
+    for (std::int64_t i = 0; i < std::int64_t(nf); ++i) {
+      const double du = -s * gx_[i], dv = -s * gy_[i], dw = -s * gz_[i];
+      fu[i] = us_[i] + du, fv[i] = vs_[i] + dv, fw[i] = ws_[i] + dw;
+      x[i] = c_.x[i] + dt * du, y[i] = c_.y[i] + dt * dv, z[i] = c_.z[i] + dt * dw;
+      fpnd[i] = pnd_[i];
+      fs[i] = dirichlet_[i];
+    }
+    double* wpnd = walls_.real(w_pnd_);
+    std::fill(wpnd, wpnd + walls_.size(), 0.0);
+    for (std::size_t k = nf; k < nr; ++k) wpnd[rows_[k] - nf] = pnd_[k];
+  }
+  if (prm_.collision_distance > 0) {
+    auto timer = timers.scope("mps.collision");
+    collide(dt);
+  }
+  ++tot_.steps;
+  remove_escaped();
+}
+
+// Pressure into the fields and into the cloud (as the gradient sees it). Fluid: the PPE
+// solution. Wall and dummy particles within the gradient support of the fluid: the
+// fluid pressure around them extrapolated with the hydrostatic term (Adami et al. 2012,
+// wall acceleration neglected), p_w = sum_f W (p_f + rho g.(x_w - x_f)) / sum_f W, so
+// that still water sees exactly the gradient rho g at walls, edges and corners; the
+// PPE solution of the wall particles is kept in `ppe_pressure` (warm start).
+void MpsSolver::scatter_pressure(const std::vector<double>& x) {
+  const std::size_t nf = c_.n_fluid, nw = walls_.size(), n = nf + nw;
+  double* fp = fluid_.real(f_p_);
+  double* wp = walls_.real(w_p_);
+  double* wpp = walls_.real(w_ppe_);
+  const double rho = prm_.density;
+  const Vec3 g = prm_.gravity;
+  const bool clamp = prm_.clamp_negative_pressure;
+  auto seen = [clamp](double p) { return clamp ? std::max(p, 0.0) : p; };
+#pragma omp parallel for schedule(static)
+  for (std::int64_t i = 0; i < std::int64_t(n); ++i) {
+    const std::int32_t u = unknown_of_point_[i];
+    const double p = u >= 0 ? x[u] : 0.0;
+    if (std::size_t(i) < nf) {
+      fp[i] = p;
+      c_.p[i] = seen(p);
+    } else {
+      wpp[i - nf] = c_.kind[i] == kWall ? p : 0.0;
+      wp[i - nf] = 0.0;
+      c_.p[i] = 0.0;
+    }
+  }
+  if (!prm_.extrapolate_wall_pressure) {  // walls: PPE; dummies: nearest wall + hydrostatic
+#pragma omp parallel for schedule(static)
+    for (std::int64_t i = nf; i < std::int64_t(n); ++i) {
+      double p = 0;
+      if (c_.kind[i] == kWall) p = wpp[i - nf];
+      else if (src_[i - nf] >= 0 && wpp[src_[i - nf]] > 0) {
+        const std::size_t w = nf + src_[i - nf];
+        p = wpp[w - nf] + rho * (g.x * (c_.x[i] - c_.x[w]) + g.y * (c_.y[i] - c_.y[w]) + g.z * (c_.z[i] - c_.z[w]));
+      }
+      wp[i - nf] = p;
+      c_.p[i] = seen(p);
+    }
+    return;
+  }
+  // Wall and dummy particles in the gradient support of some fluid particle.
+  active_.assign(n, 0);
+#pragma omp parallel for schedule(static)
+  for (std::int64_t e = 0; e < std::int64_t(narrow_.start[nf]); ++e) {
+    const std::uint32_t j = narrow_.index[e];
+    if (j >= nf) std::atomic_ref<std::uint8_t>(active_[j]).store(1, std::memory_order_relaxed);
+  }
+  ext_rows_.clear();
+  for (std::size_t j = nf; j < n; ++j)
+    if (active_[j]) ext_rows_.push_back(std::uint32_t(j));
+  const double rx = kExtrapolationRadius * prm_.dp, rx2 = rx * rx;
+  search_rows(grid_, c_, ext_rows_.data(), 0, ext_rows_.size(), rx + prm_.skin * prm_.dp, ext_list_);
+#pragma omp parallel for schedule(dynamic, 256)
+  for (std::int64_t k = 0; k < std::int64_t(ext_rows_.size()); ++k)
+    std::sort(ext_list_.index.begin() + ext_list_.start[k], ext_list_.index.begin() + ext_list_.start[k + 1]);
+#pragma omp parallel for schedule(static)
+  for (std::int64_t k = 0; k < std::int64_t(ext_rows_.size()); ++k) {
+    const std::uint32_t i = ext_rows_[k];
+    double sw = 0, swp = 0;
+    for (std::uint32_t e = ext_list_.start[k]; e < ext_list_.start[k + 1]; ++e) {
+      const std::uint32_t j = ext_list_.index[e];
+      if (j >= nf) continue;
+      const double dx = c_.x[i] - c_.x[j], dy = c_.y[i] - c_.y[j], dz = c_.z[i] - c_.z[j];
+      const double r2 = dx * dx + dy * dy + dz * dz;
+      if (r2 >= rx2) continue;
+      const double w = kernel_weight(std::sqrt(r2), rx);
+      sw += w;
+      swp += w * (c_.p[j] + rho * (g.x * dx + g.y * dy + g.z * dz));
+    }
+    const double p = sw > 0 ? swp / sw : 0.0;
+    wp[i - nf] = p;
+    c_.p[i] = seen(p);
+  }
+}
+
+// Koshizuka's collision model: a pair closer than collision_distance that still
+// approaches loses the approaching part of its relative velocity (restitution e);
+// walls count as infinitely heavy. Corrections come from the velocities before any
+// collision (Jacobi sweep), so the result does not depend on the order or thread count.
+void MpsSolver::collide(double dt) {
+  const std::size_t nf = c_.n_fluid;
+  double *x = fluid_.x(), *y = fluid_.y(), *z = fluid_.z();
+  double *fu = fluid_.real(f_vel_, 0), *fv = fluid_.real(f_vel_, 1), *fw = fluid_.real(f_vel_, 2);
+  // Positions and velocities after the corrector, fluid first, walls as gathered.
+#pragma omp parallel for schedule(static)
+  for (std::int64_t i = 0; i < std::int64_t(nf); ++i) {
+    c_.x[i] = x[i], c_.y[i] = y[i], c_.z[i] = z[i];
+    c_.u[i] = fu[i], c_.v[i] = fv[i], c_.w[i] = fw[i];
+  }
+  const double rc = prm_.collision_distance * prm_.dp, rc2 = rc * rc, e = prm_.restitution;
+  std::uint64_t hits = 0;
+#pragma omp parallel for schedule(static) reduction(+ : hits)
+  for (std::int64_t i = 0; i < std::int64_t(nf); ++i) {
+    double du = 0, dv = 0, dw = 0;
+    for (std::uint32_t k = narrow_.start[i]; k < narrow_.start[i + 1]; ++k) {
+      const std::uint32_t j = narrow_.index[k];
+      const double dx = c_.x[j] - c_.x[i], dy = c_.y[j] - c_.y[i], dz = c_.z[j] - c_.z[i];
+      const double r2 = dx * dx + dy * dy + dz * dz;
+      if (r2 >= rc2 || r2 == 0.0) continue;
+      const double r = std::sqrt(r2);
+      const double nx = dx / r, ny = dy / r, nz = dz / r;
+      const double vn = (c_.u[i] - c_.u[j]) * nx + (c_.v[i] - c_.v[j]) * ny + (c_.w[i] - c_.w[j]) * nz;
+      if (vn <= 0) continue;  // separating
+      // Equal masses: each takes half the change; against a wall the fluid takes all.
+      const double share = j < nf ? 0.5 : 1.0;
+      const double m = share * (1 + e) * vn;
+      du -= m * nx, dv -= m * ny, dw -= m * nz;
+      ++hits;
+    }
+    if (du != 0 || dv != 0 || dw != 0) {
+      fu[i] += du, fv[i] += dv, fw[i] += dw;
+      x[i] += dt * du, y[i] += dt * dv, z[i] += dt * dw;
+    }
+  }
+  tot_.collisions += std::int64_t(hits);
+}
+
+void MpsSolver::remove_escaped() {
+  const std::size_t nf = fluid_.size();
+  const Aabb& d = prm_.domain;
+  std::size_t out = 0, first = nf;
+  for (std::size_t i = 0; i < nf; ++i)
+    if (!d.contains(fluid_.position(i))) {
+      if (first == nf) first = i;
+      ++out;
+    }
+  if (!out) return;
+  if (!prm_.remove_escaped) {
+    const Vec3 p = fluid_.position(first);
+    throw RunError(fmt::format("MPS: fluid particle {} left the domain at ({:.4g}, {:.4g}, {:.4g}) (escape: stop)",
+                               fluid_.id()[first], p.x, p.y, p.z));
+  }
+  std::vector<std::uint8_t> keep(nf);
+  for (std::size_t i = 0; i < nf; ++i) keep[i] = d.contains(fluid_.position(i));
+  fluid_.compact(keep);
+  lists_valid_ = false;
+  tot_.removed += std::int64_t(out);
+  log_info("MPS: removed {} fluid particle(s) that left the domain ({} in all)", out, tot_.removed);
+}
+
+double MpsSolver::stable_dt(double cfl) const {
+  const std::size_t nf = fluid_.size();
+  if (!nf) return std::numeric_limits<double>::infinity();
+  const double *u = fluid_.real(f_vel_, 0), *v = fluid_.real(f_vel_, 1), *w = fluid_.real(f_vel_, 2);
+  const Vec3 gdir = normalized(prm_.gravity);
+  double vmax = 0, hmin = std::numeric_limits<double>::infinity(), hmax = -hmin;
+  for (std::size_t i = 0; i < nf; ++i) {
+    vmax = std::max(vmax, std::sqrt(u[i] * u[i] + v[i] * v[i] + w[i] * w[i]));
+    const double h = -dot(gdir, fluid_.position(i));
+    hmin = std::min(hmin, h), hmax = std::max(hmax, h);
+  }
+  const double vref = std::max(vmax, std::sqrt(2.0 * norm(prm_.gravity) * (hmax - hmin + prm_.dp)));
+  return vref > 0 ? cfl * prm_.dp / vref : std::numeric_limits<double>::infinity();
+}
+
+double MpsSolver::kinetic_energy() const {
+  const std::size_t nf = fluid_.size();
+  const double *u = fluid_.real(f_vel_, 0), *v = fluid_.real(f_vel_, 1), *w = fluid_.real(f_vel_, 2);
+  double s = 0;
+  for (std::size_t i = 0; i < nf; ++i) s += u[i] * u[i] + v[i] * v[i] + w[i] * w[i];
+  return 0.5 * particle_mass() * s;
+}
+
+double MpsSolver::potential_energy() const {
+  double s = 0;
+  for (std::size_t i = 0; i < fluid_.size(); ++i) s -= dot(prm_.gravity, fluid_.position(i));
+  return particle_mass() * s;
+}
+
+}  // namespace mpspd::mps

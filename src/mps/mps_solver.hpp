@@ -1,0 +1,133 @@
+#pragma once
+// The MPS fluid solver (paper section 2.1) on two particle sets, `fluid` and `walls`,
+// independent of the case-file and Module plumbing (mps_module.hpp wraps it).
+//
+// Coupling hook: wall particles may move. Whoever owns them sets the `walls` positions
+// and `velocity` before step(); after step() their `pressure` field holds the PPE
+// pressure the fluid exerts on them (extrapolated from the fluid, see scatter_pressure).
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/cell_grid.hpp"
+#include "core/particle_set.hpp"
+#include "core/timers.hpp"
+#include "mps/cloud.hpp"
+#include "mps/kernel.hpp"
+#include "mps/ppe.hpp"
+#include "mps/pressure_solver.hpp"
+
+namespace mpspd::mps {
+
+struct MpsParams {
+  double dp = 0;                  // initial particle spacing r0 (m)
+  double density = 1000;          // kg/m^3
+  double viscosity = 8.9e-4;      // dynamic viscosity (Pa s)
+  double re_pnd = 2.01;           // support of PND, gradient, divergence, surface check (in dp)
+  double re_lap = 4.1;            // support of the Laplacian (in dp)
+  double gamma = 0.01;            // weight of the PND term in the mixed PPE source
+  double beta = 0.8;              // surface if n* < beta n0
+  double alpha = 0.9;             // ... or |F| > alpha |F0|
+  double compressibility = 0.45e-9;  // 1/Pa, diagonal term rho kappa / dt^2 of the PPE
+  double tolerance = 1e-6;        // relative residual of the PPE solve
+  int max_iterations = 2000;
+  std::string solver = "cg", preconditioner = "jacobi";
+  bool clamp_negative_pressure = true;  // the gradient sees max(p, 0)
+  bool difference_gradient = false;     // Koshizuka's p_j - p_min instead of p_j + p_i
+  bool wall_wall_coupling = true;       // wall-wall pairs in the PPE Laplacian
+  double collision_distance = 0.5;      // in dp; 0 = no collision model
+  double restitution = 0.2;
+  bool extrapolate_wall_pressure = false;  // walls and dummies: Adami extrapolation from the fluid
+  bool stop_on_nonconvergence = false;
+  Vec3 gravity{0, 0, -9.81};
+  Aabb domain;                    // fluid particles leaving it are removed or stop the run
+  bool remove_escaped = true;     // false: RunError
+  int sort_interval = 20;         // steps between reorderings of the fluid by cell
+  double skin = 0.4;              // Verlet skin of the neighbour lists (in dp)
+};
+
+/// Totals since the start of the run (restored on restart).
+struct MpsTotals {
+  std::int64_t steps = 0;
+  std::int64_t ppe_iterations = 0;
+  std::int64_t ppe_nonconverged = 0;
+  std::int64_t removed = 0;
+  std::int64_t collisions = 0;
+  std::int64_t list_builds = 0;
+  double ppe_residual_max = 0;
+  int last_iterations = 0;
+  double last_residual = 0;
+  std::int64_t last_unknowns = 0;
+};
+
+/// Support of the wall-pressure extrapolation, in dp: every wall or dummy particle within
+/// 2.01 dp of a fluid particle has fluid particles within this radius.
+constexpr double kExtrapolationRadius = 2.6;
+
+class MpsSolver {
+ public:
+  explicit MpsSolver(const MpsParams& params);
+
+  ParticleSet& fluid() { return fluid_; }
+  ParticleSet& walls() { return walls_; }
+  const ParticleSet& fluid() const { return fluid_; }
+  const ParticleSet& walls() const { return walls_; }
+  const MpsParams& params() const { return prm_; }
+  const LatticeConstants& pnd_constants() const { return kp_; }
+  const LatticeConstants& lap_constants() const { return kl_; }
+  MpsTotals& totals() { return tot_; }
+  const MpsTotals& totals() const { return tot_; }
+
+  /// Appends fluid particles at rest.
+  void add_fluid(const std::vector<Vec3>& points);
+  /// Appends wall particles; layer 1 (next to the fluid) are wall particles in the PPE,
+  /// deeper layers dummy particles.
+  void add_walls(const std::vector<Vec3>& points, const std::vector<int>& layer);
+
+  /// Derived data from the fields (dummy pressure sources, search box). Call after the
+  /// particles are in place and again after a restart loaded the fields.
+  void initialize();
+
+  /// One semi-implicit step of length dt.
+  void step(double dt, PhaseTimers& timers);
+
+  /// CFL step C dp / v, v = max(fastest fluid particle, sqrt(2 |g| H)) with H the fluid's height.
+  double stable_dt(double cfl) const;
+  double kinetic_energy() const;
+  double potential_energy() const;  // relative to z = 0 along gravity
+  double particle_mass() const { return prm_.density * prm_.dp * prm_.dp * prm_.dp; }
+
+ private:
+  void gather();
+  void ensure_lists(PhaseTimers& timers);
+  bool has_fluid_within(std::size_t row, double r) const;
+  void scatter_pressure(const std::vector<double>& x);
+  void remove_escaped();
+  void collide(double dt);
+
+  MpsParams prm_;
+  LatticeConstants kp_, kl_;
+  ParticleSet fluid_{"fluid"}, walls_{"walls"};
+  int f_vel_, f_p_, f_pnd_, f_surf_;
+  int w_vel_, w_p_, w_type_, w_layer_, w_ppe_, w_pnd_;
+  std::unique_ptr<PressureSolver> solver_;
+  Aabb box_;
+  MpsTotals tot_;
+
+  // Step buffers (grow to a high-water mark).
+  Cloud c_;
+  CellGrid grid_, sort_grid_;
+  std::vector<std::uint32_t> rows_, row_of_unknown_, ext_rows_;
+  std::vector<std::uint8_t> active_;
+  NeighborList wide_, narrow_, ext_list_;
+  std::vector<double> lx_, ly_, lz_, pnd_, fmag_, div_, rhs_, sol_, gx_, gy_, gz_, us_, vs_, ws_;
+  std::vector<std::int32_t> unknown_of_point_, src_;
+  std::vector<std::uint8_t> dirichlet_;
+  PpeMatrix a_;
+  std::vector<double> xref_, yref_, zref_;  // positions the lists were built at
+  bool lists_valid_ = false;
+  std::size_t list_n_ = 0, list_nf_ = 0;
+};
+
+}  // namespace mpspd::mps

@@ -1,0 +1,42 @@
+#pragma once
+// The pressure Poisson equation (paper eq 8) as a sparse symmetric system A p = rhs,
+// A = -<lap> over fluid and wall particles (dummy particles take no part: leaving their
+// term out is a zero-gradient condition through the wall), Dirichlet p = 0 on the
+// free surface, plus a small compressibility term on the diagonal so that a fluid
+// cluster with no free-surface particle still gives a regular system.
+#include <cstdint>
+#include <vector>
+
+#include "mps/cloud.hpp"
+#include "mps/kernel.hpp"
+
+namespace mpspd::mps {
+
+/// Rows with gaps: row i holds entries [start[i], end[i]) of col/val (the capacity of a row
+/// is its neighbour count, so assembly writes in place in one parallel pass). Off-diagonal
+/// values are float (half the memory traffic of the SpMV; relative precision 6e-8 is far
+/// below any PPE tolerance), the diagonal is kept apart in double.
+struct PpeMatrix {
+  std::size_t n = 0;
+  std::vector<std::uint32_t> start, end, col;
+  std::vector<float> val;
+  std::vector<double> diag;
+  std::size_t nonzeros() const;  // off-diagonal entries in use, plus the diagonal
+  /// y = A x.
+  void multiply(const double* x, double* y) const;
+};
+
+struct PpeInputs {
+  const LatticeConstants* lap = nullptr;     // Laplacian support (4.1 r0)
+  const std::uint32_t* rows = nullptr;       // cloud index of each row of `list`
+  const NeighborList* list = nullptr;        // wide neighbour lists of the rows
+  const std::int32_t* unknown_of_point = nullptr;  // cloud index -> unknown (-1: none)
+  double diagonal_shift = 0;                 // rho * compressibility / dt^2 (1/m^2)
+  bool wall_wall = false;                    // couple wall particles to each other
+};
+
+/// Assembles A (one row per unknown, in unknown order; unknown u is row row_of_unknown[u]).
+void assemble_ppe(const Cloud& c, const PpeInputs& in, const std::vector<std::uint32_t>& row_of_unknown,
+                  PpeMatrix& a);
+
+}  // namespace mpspd::mps

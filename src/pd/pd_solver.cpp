@@ -1,0 +1,378 @@
+#include "pd/pd_solver.hpp"
+
+#include <cmath>
+#include <limits>
+#include <optional>
+
+#include "core/error.hpp"
+#include "pd/lattice_sums.hpp"
+#include "pd/reduce.hpp"
+
+namespace mpspd::pd {
+
+namespace {
+inline double influence(double L, double inv_d2) {
+  const double w = 1 - L * L * inv_d2;
+  return w * w;
+}
+}  // namespace
+
+Body& PdSolver::add_body(Body body) {
+  bodies_.push_back(std::move(body));
+  return bodies_.back();
+}
+
+void PdSolver::initialize(double time) {
+  time_ = time;
+  for (auto& b : bodies_) {
+    const std::size_t n = b.set_.size();
+    if (b.family_.particles() != n) b.build_bonds();
+    b.weighted_volume_.assign(n, 0);
+    b.coef_a_.assign(n, 0);
+    for (auto& g : b.shape_g_) g.assign(n, 0);
+    for (auto& h : b.shape_h_) h.assign(n, 0);
+    b.dev_volume_.assign(n, 0);
+    b.strain_energy_.assign(n, 0);
+    b.released_.assign(n, 0);
+    b.changed_.assign(n, 0);
+    b.fx_.assign(n, 0);
+    b.fy_.assign(n, 0);
+    b.fz_.assign(n, 0);
+    const LatticeSums ls = lattice_sums(b.spacing_, b.horizon_);
+    b.bb_micromodulus_ = 18 * b.material_.bulk_modulus() / ls.length;
+    if (b.model_ == Model::osb) b.deviatoric_scale_ = deviatoric_scale(b);
+    refresh_bond_data(b, true);
+    compute_forces(b);
+    if (!b.energy_.initial_recorded) {  // a restart keeps the value of the original start
+      const EnergyTotals e = energies(b);
+      b.energy_.initial = e.kinetic + e.strain + e.gravitational;
+      b.energy_.initial_recorded = true;
+    }
+  }
+}
+
+void PdSolver::refresh_bond_data(Body& b, bool all) {
+  const std::size_t n = b.set_.size();
+  const auto& fam = b.family_;
+  const double V = b.volume_, inv_d2 = 1 / (b.horizon_ * b.horizon_);
+  double* damage = b.set_.real(b.f_damage);
+  double* released = b.released_.data();
+  double* m = b.weighted_volume_.data();
+  std::uint8_t* changed = b.changed_.data();
+#pragma omp parallel for schedule(static)
+  for (std::size_t a = 0; a < n; ++a) {
+    if (!all && !changed[a]) continue;
+    changed[a] = 0;
+    std::uint32_t kept = 0;
+    double ma = 0;
+    for (std::uint32_t k = fam.offset[a]; k < fam.offset[a + 1]; ++k) {
+      const double L = fam.length[k];
+      kept += fam.intact[k];
+      ma += fam.intact[k] * influence(L, inv_d2) * L * L * V;
+    }
+    const std::uint32_t total = fam.offset[a + 1] - fam.offset[a];
+    damage[a] = total ? 1.0 - double(kept) / total : 0.0;
+    m[a] = ma;
+    released[a] = 0;
+    if (b.model_ == Model::osb) dilatation_tensor(b, a);
+  }
+}
+
+void PdSolver::compute_forces(Body& b) {
+  new_breaks_ = 0;
+  if (b.model_ == Model::osb) {
+    break_and_dilate_osb(b);
+    force_osb(b);
+  } else {
+    force_bb(b);
+  }
+  if (new_breaks_) {
+    b.broken_ += new_breaks_;
+    b.energy_.fracture += ordered_sum(b.set_.size(), scratch_, [&](std::size_t i) { return b.released_[i]; });
+    refresh_bond_data(b, false);
+  }
+  external_and_acceleration(b);
+}
+
+// Bond-based model (one sweep): f = c s Y/|Y| per bond, micromodulus c from the
+// discrete lattice (W = 9 K s^2 / 2 in isotropic stretch); a bond breaks for ever
+// at s >= s0, releasing its energy c s^2 |xi| / 4 V_a V_b on each side.
+void PdSolver::force_bb(Body& b) {
+  const std::size_t n = b.set_.owned();
+  auto& fam = b.family_;
+  const std::uint32_t* off = fam.offset.data();
+  const std::uint32_t* nbr = fam.neighbor.data();
+  const double* len = fam.length.data();
+  std::uint8_t* intact = fam.intact.data();
+  const double* x = b.set_.x();
+  const double* y = b.set_.y();
+  const double* z = b.set_.z();
+  double* fx = b.fx_.data();
+  double* fy = b.fy_.data();
+  double* fz = b.fz_.data();
+  double* W = b.strain_energy_.data();
+  double* released = b.released_.data();
+  const double c = b.bb_micromodulus_, V = b.volume_, s0 = b.s0_;
+  std::uint64_t breaks = 0;
+  auto bond_sums = [&](std::size_t a, double& sx, double& sy, double& sz, double& energy) {
+    const double xa = x[a], ya = y[a], za = z[a];
+    double would_break = 0;
+    sx = sy = sz = energy = 0;
+#pragma omp simd reduction(+ : sx, sy, sz, energy, would_break)
+    for (std::uint32_t k = off[a]; k < off[a + 1]; ++k) {
+      const std::uint32_t j = nbr[k];
+      const double dx = x[j] - xa, dy = y[j] - ya, dz = z[j] - za;
+      const double Y = std::sqrt(dx * dx + dy * dy + dz * dz);
+      const double L = len[k], s = (Y - L) / L;
+      const int ok = intact[k];
+      would_break += (ok & (s >= s0)) ? 1.0 : 0.0;
+      const double f = ok * c * s / Y;
+      sx += f * dx;
+      sy += f * dy;
+      sz += f * dz;
+      energy += ok * s * s * L;
+    }
+    return would_break > 0;
+  };
+#pragma omp parallel for schedule(static) reduction(+ : breaks)
+  for (std::size_t a = 0; a < n; ++a) {
+    double sx, sy, sz, energy;
+    if (bond_sums(a, sx, sy, sz, energy)) {  // rare: break, book the energy, sum again
+      for (std::uint32_t k = off[a]; k < off[a + 1]; ++k) {
+        const std::uint32_t j = nbr[k];
+        const double dx = x[j] - x[a], dy = y[j] - y[a], dz = z[j] - z[a];
+        const double L = len[k], s = (std::sqrt(dx * dx + dy * dy + dz * dz) - L) / L;
+        if (intact[k] && s >= s0) {
+          intact[k] = 0;
+          ++breaks;
+          released[a] += 0.25 * c * s * s * L * V * V;
+        }
+      }
+      b.changed_[a] = 1;
+      bond_sums(a, sx, sy, sz, energy);
+    }
+    fx[a] = sx * V * V;
+    fy[a] = sy * V * V;
+    fz[a] = sz * V * V;
+    W[a] = 0.25 * c * energy * V * V;
+  }
+  new_breaks_ += breaks;
+}
+
+// External forces (applied loads, coupling, rigid contacts), reactions of the
+// prescribed components, and accelerations.
+void PdSolver::external_and_acceleration(Body& b) {
+  const std::size_t n = b.set_.owned();
+  auto& s = b.set_;
+  double* F[3] = {s.real(b.f_force, 0), s.real(b.f_force, 1), s.real(b.f_force, 2)};
+  double* A[3] = {s.real(b.f_acc, 0), s.real(b.f_acc, 1), s.real(b.f_acc, 2)};
+  const double* G[3] = {s.real(b.f_applied, 0), s.real(b.f_applied, 1), s.real(b.f_applied, 2)};
+  const double* C[3] = {s.real(b.f_coupling, 0), s.real(b.f_coupling, 1), s.real(b.f_coupling, 2)};
+  const double* I[3] = {b.fx_.data(), b.fy_.data(), b.fz_.data()};
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i)
+    for (int c = 0; c < 3; ++c) F[c][i] = G[c][i] + C[c][i];
+
+  const double radius = b.spacing_ / 2;  // a particle's cube face lies dx/2 from its centre
+  const double h = 1e-3 * b.spacing_;    // step of the finite-difference normal
+  for (auto& rc : b.contacts_) {
+    const Vec3 shift = rc.velocity * time_;
+    Aabb box = rc.shape->bounds();
+    box.lo = box.lo + shift - Vec3{radius, radius, radius};
+    box.hi = box.hi + shift + Vec3{radius, radius, radius};
+    const geometry::Shape& shape = *rc.shape;
+    const double k = rc.stiffness;
+    rc.force = ordered_sum_vec(n, scratch_vec_, [&](std::size_t i) {
+      const Vec3 p = s.position(i);
+      if (!box.contains(p)) return Vec3{};
+      const Vec3 q = p - shift;
+      const double gap = shape.signed_distance(q) - radius;
+      if (gap >= 0) return Vec3{};
+      const Vec3 grad{shape.signed_distance(q + Vec3{h, 0, 0}) - shape.signed_distance(q - Vec3{h, 0, 0}),
+                      shape.signed_distance(q + Vec3{0, h, 0}) - shape.signed_distance(q - Vec3{0, h, 0}),
+                      shape.signed_distance(q + Vec3{0, 0, h}) - shape.signed_distance(q - Vec3{0, 0, h})};
+      const Vec3 f = normalized(grad) * (-k * gap);
+      F[0][i] += f.x, F[1][i] += f.y, F[2][i] += f.z;
+      return f;
+    });
+  }
+
+  const double mass = b.material_.density * b.volume_;
+  const std::int32_t* bc = s.integer(b.f_bc);
+  const Vec3 g = gravity_;
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i)
+    for (int c = 0; c < 3; ++c) {
+      if (bc[i] & (1 << c)) {
+        F[c][i] = -(I[c][i] + mass * g[c]);  // the reaction that keeps the prescribed motion
+        A[c][i] = 0;
+      } else {
+        A[c][i] = (I[c][i] + F[c][i]) / mass + g[c];
+      }
+    }
+}
+
+// Velocity Verlet with viscous damping -c v treated semi-implicitly:
+//   v+ = v + dt/2 (a - c v),  x += dt v+,  forces,  v = (v+ + dt/2 a) / (1 + c dt/2).
+// The work of the external forces is the trapezoid sum of F . dx over the step.
+void PdSolver::kick_drift(Body& b, double dt) {
+  const std::size_t n = b.set_.owned();
+  auto& s = b.set_;
+  double* X[3] = {s.x(), s.y(), s.z()};
+  double* U[3] = {s.real(b.f_disp, 0), s.real(b.f_disp, 1), s.real(b.f_disp, 2)};
+  double* Vv[3] = {s.real(b.f_vel, 0), s.real(b.f_vel, 1), s.real(b.f_vel, 2)};
+  const double* X0[3] = {s.real(b.f_initial, 0), s.real(b.f_initial, 1), s.real(b.f_initial, 2)};
+  const double* A[3] = {s.real(b.f_acc, 0), s.real(b.f_acc, 1), s.real(b.f_acc, 2)};
+  const double* F[3] = {s.real(b.f_force, 0), s.real(b.f_force, 1), s.real(b.f_force, 2)};
+  const double* P[3] = {s.real(b.f_presc, 0), s.real(b.f_presc, 1), s.real(b.f_presc, 2)};
+  const std::int32_t* bc = s.integer(b.f_bc);
+  const double cd = b.damping_, mass = b.material_.density * b.volume_;
+  double damp = 0;
+  const double work = ordered_sum(n, scratch_, [&](std::size_t i) {
+    double w = 0;
+    for (int c = 0; c < 3; ++c) {
+      double v = Vv[c][i];
+      if (bc[i] & (1 << c)) {
+        v = P[c][i];
+      } else {
+        v += 0.5 * dt * (A[c][i] - cd * v);
+      }
+      Vv[c][i] = v;
+      X[c][i] += dt * v;
+      U[c][i] = X[c][i] - X0[c][i];
+      w += F[c][i] * v;
+    }
+    return w;
+  });
+  if (cd > 0)
+    damp = ordered_sum(n, scratch_, [&](std::size_t i) {
+      double v2 = 0;
+      for (int c = 0; c < 3; ++c)
+        if (!(bc[i] & (1 << c))) v2 += Vv[c][i] * Vv[c][i];
+      return v2;
+    });
+  b.energy_.external_work += 0.5 * dt * work;
+  b.energy_.damping += 0.5 * dt * cd * mass * damp;
+}
+
+void PdSolver::kick(Body& b, double dt) {
+  const std::size_t n = b.set_.owned();
+  auto& s = b.set_;
+  double* Vv[3] = {s.real(b.f_vel, 0), s.real(b.f_vel, 1), s.real(b.f_vel, 2)};
+  const double* A[3] = {s.real(b.f_acc, 0), s.real(b.f_acc, 1), s.real(b.f_acc, 2)};
+  const double* F[3] = {s.real(b.f_force, 0), s.real(b.f_force, 1), s.real(b.f_force, 2)};
+  const std::int32_t* bc = s.integer(b.f_bc);
+  const double cd = b.damping_, mass = b.material_.density * b.volume_;
+  const double implicit = 1 / (1 + 0.5 * dt * cd);
+  double damp = 0;
+  const double work = ordered_sum(n, scratch_, [&](std::size_t i) {
+    double w = 0;
+    for (int c = 0; c < 3; ++c) {
+      w += F[c][i] * Vv[c][i];  // v of the half step: the drift's velocity
+      if (!(bc[i] & (1 << c))) Vv[c][i] = (Vv[c][i] + 0.5 * dt * A[c][i]) * implicit;
+    }
+    return w;
+  });
+  if (cd > 0)
+    damp = ordered_sum(n, scratch_, [&](std::size_t i) {
+      double v2 = 0;
+      for (int c = 0; c < 3; ++c)
+        if (!(bc[i] & (1 << c))) v2 += Vv[c][i] * Vv[c][i];
+      return v2;
+    });
+  b.energy_.external_work += 0.5 * dt * work;
+  b.energy_.damping += 0.5 * dt * cd * mass * damp;
+}
+
+void PdSolver::step(double dt, PhaseTimers* timers) {
+  {
+    auto t = timers ? std::optional<PhaseTimers::Scope>(std::in_place, *timers, "pd.update") : std::nullopt;
+    for (auto& b : bodies_) kick_drift(b, dt);
+  }
+  time_ += dt;
+  {
+    auto t = timers ? std::optional<PhaseTimers::Scope>(std::in_place, *timers, "pd.force") : std::nullopt;
+    for (auto& b : bodies_) compute_forces(b);
+  }
+  {
+    auto t = timers ? std::optional<PhaseTimers::Scope>(std::in_place, *timers, "pd.update") : std::nullopt;
+    for (auto& b : bodies_) kick(b, dt);
+  }
+}
+
+double PdSolver::stable_dt(const Body& b) {
+  const LatticeSums ls = lattice_sums(b.spacing_, b.horizon_);
+  // The bond-based bound of Silling and Askari; for the state-based model, with the
+  // micromodulus of the bond-based solid that has the same P-wave modulus (M = 1.8 K
+  // at nu = 1/4), so that both models are bounded by their fastest wave.
+  const double K_eq = b.model_ == Model::bb ? b.material_.bulk_modulus() : b.material_.p_wave_modulus() / 1.8;
+  const double c = 18 * K_eq / ls.length;
+  return std::sqrt(2 * b.material_.density / (c * ls.inv_length));
+}
+
+double PdSolver::stable_dt() const {
+  double dt = std::numeric_limits<double>::infinity();
+  for (const auto& b : bodies_) dt = std::min(dt, stable_dt(b));
+  return dt;
+}
+
+EnergyTotals PdSolver::energies(const Body& b) const {
+  EnergyTotals e;
+  const auto& s = b.set_;
+  const std::size_t n = s.owned();
+  const double mass = b.material_.density * b.volume_;
+  const double* V[3] = {s.real(b.f_vel, 0), s.real(b.f_vel, 1), s.real(b.f_vel, 2)};
+  const double* U[3] = {s.real(b.f_disp, 0), s.real(b.f_disp, 1), s.real(b.f_disp, 2)};
+  const Vec3 g = gravity_;
+  e.kinetic = 0.5 * mass * ordered_sum(n, scratch_c_, [&](std::size_t i) {
+    return V[0][i] * V[0][i] + V[1][i] * V[1][i] + V[2][i] * V[2][i];
+  });
+  e.gravitational = -mass * ordered_sum(n, scratch_c_, [&](std::size_t i) {
+    return g.x * U[0][i] + g.y * U[1][i] + g.z * U[2][i];
+  });
+  e.strain = ordered_sum(n, scratch_c_, [&](std::size_t i) { return b.strain_energy_[i]; });
+  e.external_work = b.energy_.external_work;
+  e.fracture = b.energy_.fracture;
+  e.damping = b.energy_.damping;
+  e.initial = b.energy_.initial;
+  return e;
+}
+
+EnergyTotals PdSolver::energies() const {
+  EnergyTotals t;
+  for (const auto& b : bodies_) {
+    const EnergyTotals e = energies(b);
+    t.external_work += e.external_work, t.kinetic += e.kinetic, t.gravitational += e.gravitational;
+    t.strain += e.strain, t.fracture += e.fracture, t.damping += e.damping, t.initial += e.initial;
+  }
+  return t;
+}
+
+void PdSolver::compute_surface(Body& b, double threshold) {
+  auto& s = b.set_;
+  const int f_surf = s.add_int("surface", kFieldOutput);
+  const int f_norm = s.add_real("normal", 3, kFieldOutput);
+  const std::size_t n = s.owned();
+  const auto& fam = b.family_;
+  const double* X0[3] = {s.real(b.f_initial, 0), s.real(b.f_initial, 1), s.real(b.f_initial, 2)};
+  std::int32_t* surf = s.integer(f_surf);
+  double* N[3] = {s.real(f_norm, 0), s.real(f_norm, 1), s.real(f_norm, 2)};
+  const double V = b.volume_, h = b.horizon_;
+  // The sum is normalised by the family volume of a full interior family, so
+  // threshold is a fraction of the horizon: about 0.25 delta on a flat face.
+  const double full = lattice_sums(b.spacing_, h).bonds * V;
+#pragma omp parallel for schedule(static)
+  for (std::size_t a = 0; a < n; ++a) {
+    Vec3 sum;
+    for (std::uint32_t k = fam.offset[a]; k < fam.offset[a + 1]; ++k) {
+      if (!fam.intact[k]) continue;
+      const std::uint32_t j = fam.neighbor[k];
+      sum += Vec3{X0[0][j] - X0[0][a], X0[1][j] - X0[1][a], X0[2][j] - X0[2][a]} * V;
+    }
+    const Vec3 nrm = normalized(-sum);
+    surf[a] = norm(sum) / full > threshold * h ? 1 : 0;
+    N[0][a] = nrm.x, N[1][a] = nrm.y, N[2][a] = nrm.z;
+  }
+}
+
+}  // namespace mpspd::pd

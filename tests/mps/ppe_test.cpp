@@ -1,0 +1,126 @@
+// The PPE matrix: symmetric, positive diagonal, zero row sums for rows whose neighbours
+// all have unknowns, and positive row sums next to Dirichlet (free-surface) particles.
+// The solvers reach the requested tolerance, with a warm start taking fewer iterations.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+#include <random>
+
+#include "mps/cloud.hpp"
+#include "mps/ppe.hpp"
+#include "mps/pressure_solver.hpp"
+
+using namespace mpspd;
+using namespace mpspd::mps;
+
+namespace {
+constexpr double kDp = 0.01;
+
+struct Block {
+  Cloud c;
+  std::vector<std::uint32_t> rows, row_of_unknown;
+  std::vector<std::int32_t> unknown_of_point;
+  NeighborList list;
+  LatticeConstants lap = lattice_constants(kDp, 4.1 * kDp);
+  PpeMatrix a;
+  // An m^3 block of jittered particles; the top two layers are Dirichlet (p = 0).
+  explicit Block(int m, double shift = 0) {
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> jit(-0.1 * kDp, 0.1 * kDp);
+    for (int k = 0; k < m; ++k)
+      for (int j = 0; j < m; ++j)
+        for (int i = 0; i < m; ++i)
+          c.x.push_back(i * kDp + jit(rng)), c.y.push_back(j * kDp + jit(rng)), c.z.push_back(k * kDp + jit(rng));
+    const std::size_t n = c.x.size();
+    c.u.assign(n, 0), c.v.assign(n, 0), c.w.assign(n, 0), c.p.assign(n, 0), c.kind.assign(n, kFluid);
+    c.n_fluid = n;
+    for (std::size_t i = 0; i < n; ++i) rows.push_back(std::uint32_t(i));
+    CellGrid g;
+    g.build(c.x.data(), c.y.data(), c.z.data(), n, lap.re, Aabb{{-1, -1, -1}, {1, 1, 1}});
+    search_rows(g, c, rows.data(), 0, n, lap.re, list);
+    unknown_of_point.assign(n, -1);
+    for (std::size_t i = 0; i < n; ++i)
+      if (c.z[i] < (m - 2.5) * kDp) {
+        unknown_of_point[i] = std::int32_t(row_of_unknown.size());
+        row_of_unknown.push_back(std::uint32_t(i));
+      }
+    PpeInputs in;
+    in.lap = &lap, in.rows = rows.data(), in.list = &list, in.unknown_of_point = unknown_of_point.data();
+    in.diagonal_shift = shift;
+    assemble_ppe(c, in, row_of_unknown, a);
+  }
+};
+}  // namespace
+
+TEST(MpsPpe, MatrixIsSymmetricWithNonNegativeRowSums) {
+  Block b(9);
+  std::map<std::pair<std::uint32_t, std::uint32_t>, float> entries;
+  for (std::uint32_t i = 0; i < b.a.n; ++i)
+    for (std::uint32_t e = b.a.start[i]; e < b.a.end[i]; ++e) entries[{i, b.a.col[e]}] = b.a.val[e];
+  ASSERT_GT(entries.size(), 0u);
+  for (const auto& [ij, v] : entries) {
+    auto it = entries.find({ij.second, ij.first});
+    ASSERT_NE(it, entries.end());
+    EXPECT_EQ(it->second, v);  // exactly: both rows compute w from the same squared distance
+    EXPECT_LT(v, 0.0f);
+  }
+  const double coef = 2.0 * 3 / (b.lap.n0 * b.lap.lambda);
+  int interior = 0, near_surface = 0;
+  for (std::uint32_t u = 0; u < b.a.n; ++u) {
+    double sum = b.a.diag[u];
+    for (std::uint32_t e = b.a.start[u]; e < b.a.end[u]; ++e) sum += b.a.val[e];
+    // Row sum = coefficients to Dirichlet neighbours: zero deep down, positive near the top.
+    const std::uint32_t i = b.row_of_unknown[u];
+    const double depth = (9 - 2.5) * kDp - b.c.z[i];
+    if (depth > 4.3 * kDp) {
+      EXPECT_NEAR(sum, 0.0, 1e-6 * b.a.diag[u]) << "row " << u;
+      ++interior;
+    } else if (depth < 0.8 * kDp) {
+      EXPECT_GT(sum, 0.01 * coef);
+      ++near_surface;
+    }
+  }
+  EXPECT_GT(interior, 0);
+  EXPECT_GT(near_surface, 0);
+}
+
+TEST(MpsPpe, SolversReachToleranceAndWarmStartHelps) {
+  Block b(10);
+  std::vector<double> rhs(b.a.n, 1000.0), ref(b.a.n, 0.0);
+  for (const char* pre : {"jacobi", "ic", "none"}) {
+    auto s = make_pressure_solver("cg", pre);
+    std::vector<double> x(b.a.n, 0.0), r(b.a.n);
+    const SolveStats cold = s->solve(b.a, rhs, x, 1e-8, 5000);
+    EXPECT_TRUE(cold.converged) << pre;
+    b.a.multiply(x.data(), r.data());
+    double rr = 0, bb = 0;
+    for (std::size_t i = 0; i < r.size(); ++i) rr += (rhs[i] - r[i]) * (rhs[i] - r[i]), bb += rhs[i] * rhs[i];
+    EXPECT_LT(std::sqrt(rr / bb), 2e-8) << pre;
+    if (ref[0] == 0) ref = x;
+    for (std::size_t i = 0; i < x.size(); ++i) EXPECT_NEAR(x[i], ref[i], 1e-5 * std::abs(ref[i]) + 1e-9);
+    // Warm start from a slightly perturbed solution: far fewer iterations.
+    for (double& v : x) v *= 1.001;
+    const SolveStats warm = s->solve(b.a, rhs, x, 1e-8, 5000);
+    EXPECT_LT(warm.iterations, cold.iterations) << pre;
+  }
+}
+
+TEST(MpsPpe, ClusterWithoutFreeSurfaceIsSolvable) {
+  // Every particle has an unknown (a sealed pocket): singular without the compressibility term.
+  Block b(7, 0.0);
+  std::vector<std::int32_t> all(b.c.size());
+  std::vector<std::uint32_t> rou;
+  for (std::size_t i = 0; i < all.size(); ++i) all[i] = std::int32_t(i), rou.push_back(std::uint32_t(i));
+  PpeInputs in;
+  in.lap = &b.lap, in.rows = b.rows.data(), in.list = &b.list, in.unknown_of_point = all.data();
+  in.diagonal_shift = 1000.0 * 0.45e-9 / (1e-3 * 1e-3);  // rho kappa / dt^2
+  PpeMatrix a;
+  assemble_ppe(b.c, in, rou, a);
+  std::vector<double> rhs(a.n), x(a.n, 0.0);
+  for (std::size_t i = 0; i < a.n; ++i) rhs[i] = 100.0 * std::sin(double(i));
+  auto s = make_pressure_solver("cg", "jacobi");
+  const SolveStats st = s->solve(a, rhs, x, 1e-6, 20000);
+  EXPECT_TRUE(st.converged);
+  for (double v : x) ASSERT_TRUE(std::isfinite(v));
+}

@@ -1,0 +1,151 @@
+// Whole steps of the MPS solver built from a `fluid:` section: still water settles to
+// hydrostatic pressure, a drop in flight falls freely (no free-surface trouble, no NaN),
+// the run does not depend on when it is interrupted, and escaping particles are counted.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <sstream>
+
+#include "io/config.hpp"
+#include "mps/mps_module.hpp"
+
+using namespace mpspd;
+using namespace mpspd::mps;
+
+namespace {
+
+GlobalSettings settings(const Aabb& domain) {
+  GlobalSettings g;
+  g.domain = domain;
+  return g;
+}
+
+const char* kTank = R"(
+fluid:
+  spacing: 0.02
+  regions: [{box: {min: [0, 0, 0], max: [0.2, 0.2, 0.2]}}]
+  walls: [{tank: {min: [0, 0, 0], max: [0.2, 0.2, 0.3], open_top: true}, layers: 3}]
+  ppe: {tolerance: 1.0e-8}
+)";
+
+// Mean pressure of the fluid particles in a horizontal slab around z (away from the side walls).
+double slab_pressure(const MpsSolver& s, double z, double half) {
+  const ParticleSet& f = s.fluid();
+  const double* p = f.real(f.find_real("pressure"));
+  double sum = 0;
+  int n = 0;
+  for (std::size_t i = 0; i < f.size(); ++i)
+    if (std::abs(f.z()[i] - z) < half && std::abs(f.x()[i] - 0.1) < 0.05 && std::abs(f.y()[i] - 0.1) < 0.05)
+      sum += p[i], ++n;
+  return n ? sum / n : 0.0;
+}
+
+}  // namespace
+
+TEST(MpsStep, StillWaterIsNearlyHydrostatic) {
+  // A coarse, narrow tank (10 particles wide): the pressure of MPS with a 4.1 r0 Laplacian is
+  // hydrostatic only to about 15 % here (docs/mps.md, "Known limitations"); the finer case
+  // cases/hydrostatic_tank.yaml meets 3 % (docs/validation.md).
+  auto file = CaseFile::from_string(kTank);
+  auto s = build_mps_solver(file->root().child("fluid"), settings({{-0.1, -0.1, -0.1}, {0.3, 0.3, 0.4}}));
+  s->initialize();
+  PhaseTimers t;
+  const double dt = 2e-3;
+  for (int k = 0; k < 100; ++k) s->step(dt, t);
+  EXPECT_EQ(s->totals().removed, 0);
+  EXPECT_EQ(s->totals().ppe_nonconverged, 0);
+  // Free surface at the top particles' cube faces, z = 0.2.
+  for (double z : {0.01, 0.05}) {
+    const double expect = 1000 * 9.81 * (0.2 - z);
+    EXPECT_NEAR(slab_pressure(*s, z, 0.005), expect, 0.15 * expect) << "z = " << z;
+  }
+  EXPECT_LT(s->kinetic_energy(), 0.01 * s->potential_energy());
+}
+
+TEST(MpsStep, DropInFlightFallsFreely) {
+  const char* drop = R"(
+fluid:
+  spacing: 0.02
+  regions: [{sphere: {center: [0, 0, 0], radius: 0.07}}]
+  viscosity: 0
+)";
+  auto file = CaseFile::from_string(drop);
+  auto s = build_mps_solver(file->root().child("fluid"), settings({{-1, -1, -1}, {1, 1, 1}}));
+  s->initialize();
+  PhaseTimers t;
+  const std::size_t n = s->fluid().size();
+  double z0 = 0;
+  for (std::size_t i = 0; i < n; ++i) z0 += s->fluid().z()[i];
+  for (int k = 0; k < 50; ++k) s->step(1e-3, t);
+  double z = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    ASSERT_TRUE(std::isfinite(s->fluid().z()[i]));
+    z += s->fluid().z()[i];
+  }
+  // Centre of mass: pressure forces are internal (the gradient is antisymmetric), so it falls
+  // as g t^2 / 2 (semi-implicit Euler: g dt^2 k(k+1)/2).
+  EXPECT_NEAR((z - z0) / n, -9.81 * 1e-6 * 50 * 51 / 2, 1e-6);
+}
+
+TEST(MpsStep, RestartGivesIdenticalResults) {
+  auto run = [](int split, std::vector<double>& out) {
+    auto file = CaseFile::from_string(kTank);
+    const GlobalSettings g = settings({{-0.1, -0.1, -0.1}, {0.3, 0.3, 0.4}});
+    auto m = make_mps_module(file->root().child("fluid"), g);
+    m->initialize(0);
+    PhaseTimers t;
+    for (int k = 0; k < split; ++k) m->advance(0, 2e-3, t);
+    // "Restart": copy every checkpoint field and the state into a freshly built module.
+    auto file2 = CaseFile::from_string(kTank);
+    auto m2 = make_mps_module(file2->root().child("fluid"), g);
+    auto b1 = m->bodies(), b2 = m2->bodies();
+    for (std::size_t b = 0; b < b1.size(); ++b) {
+      b2[b]->resize(b1[b]->size());
+      for (int f = 0; f < b1[b]->real_count(); ++f)
+        if (b1[b]->real_field(f).flags & kFieldCheckpoint) b2[b]->real_field(f).comp = b1[b]->real_field(f).comp;
+      for (int f = 0; f < b1[b]->int_count(); ++f)
+        if (b1[b]->int_field(f).flags & kFieldCheckpoint) b2[b]->int_field(f).data = b1[b]->int_field(f).data;
+    }
+    std::stringstream st;
+    m->save_state(st);
+    m2->load_state(st);
+    m2->initialize(0);
+    for (int k = split; k < 30; ++k) m2->advance(0, 2e-3, t);
+    const ParticleSet& f = *m2->bodies()[0];
+    out.assign(f.x(), f.x() + f.size());
+    out.insert(out.end(), f.z(), f.z() + f.size());
+  };
+  std::vector<double> a, b;
+  run(30, a);
+  run(13, b);
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) ASSERT_EQ(a[i], b[i]) << i;
+}
+
+TEST(MpsStep, EscapingParticlesAreRemovedOrStopTheRun) {
+  const char* text = R"(
+fluid:
+  spacing: 0.02
+  regions: [{box: {min: [0, 0, 0], max: [0.1, 0.1, 0.1]}}]
+  escape: ESCAPE
+)";
+  for (const std::string mode : {"remove", "stop"}) {
+    std::string t = text;
+    t.replace(t.find("ESCAPE"), 6, mode);
+    auto file = CaseFile::from_string(t);
+    // The domain floor cuts through the block's lowest layer after a few steps of free fall.
+    auto s = build_mps_solver(file->root().child("fluid"), settings({{-1, -1, -0.02}, {1, 1, 1}}));
+    s->initialize();
+    PhaseTimers timers;
+    auto go = [&] {
+      for (int k = 0; k < 40; ++k) s->step(2e-3, timers);
+    };
+    if (mode == "remove") {
+      go();
+      EXPECT_GT(s->totals().removed, 0);
+      EXPECT_EQ(s->fluid().size() + std::size_t(s->totals().removed), 125u);
+    } else {
+      EXPECT_THROW(go(), RunError);
+    }
+  }
+}

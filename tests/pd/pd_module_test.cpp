@@ -1,0 +1,117 @@
+// The module wrapper: case keys, sub-stepping, and restart with identical bits.
+#include <gtest/gtest.h>
+
+#include <sstream>
+
+#include "io/config.hpp"
+#include "pd/pd_module.hpp"
+
+namespace mpspd::pd {
+namespace {
+
+const char* kCase = R"(
+structures:
+  - name: bar
+    model: osb
+    spacing: 1.0e-3
+    material: {density: 8000, youngs_modulus: 1.91e11, poisson_ratio: 0.25, critical_stretch: 2.0e-4}
+    shape: {box: {min: [0, 0, 0], max: [0.03, 0.005, 0.005]}}
+    clamps:
+      - region: {box: {min: [-1, -1, -1], max: [0.003, 1, 1]}}
+    velocity_bcs:
+      - region: {box: {min: [0.027, -1, -1], max: [1, 1, 1]}}
+        velocity: [0, 0, -3]
+        components: [z]
+    loads:
+      - region: {box: {min: [0.01, -1, 0.004], max: [0.02, 1, 1]}}
+        traction: [0, 0, -1.0e5]
+)";
+
+std::unique_ptr<Module> make(std::shared_ptr<CaseFile>& file) {
+  file = CaseFile::from_string(kCase);
+  GlobalSettings g;
+  g.gravity = {0, 0, -9.81};
+  g.end_time = 1e-5;
+  auto m = make_pd_module(file->root().child("structures"), g);
+  file->check_unused();
+  return m;
+}
+
+void copy_checkpoint_fields(const ParticleSet& from, ParticleSet& to) {
+  for (int f = 0; f < from.real_count(); ++f) {
+    const auto& src = from.real_field(f);
+    if (!(src.flags & kFieldCheckpoint)) continue;
+    to.real_field(to.find_real(src.name)).comp = src.comp;
+  }
+  for (int f = 0; f < from.int_count(); ++f) {
+    const auto& src = from.int_field(f);
+    if (!(src.flags & kFieldCheckpoint)) continue;
+    to.int_field(to.find_int(src.name)).data = src.data;
+  }
+}
+
+TEST(PdModule, RestartGivesIdenticalBits) {
+  std::shared_ptr<CaseFile> fa, fb;
+  auto a = make(fa);
+  PhaseTimers timers;
+  a->initialize(0);
+  const double dt = a->stable_dt() * 2.5;  // forces sub-steps
+  double t = 0;
+  for (int k = 0; k < 40; ++k, t += dt) a->advance(t, dt, timers);
+  Counters ca;
+  a->counters(ca);
+  ASSERT_GT(ca["pd.broken_bonds"], 0) << "the test should break bonds before the restart point";
+
+  // again: 20 steps, checkpoint, a new module from the checkpoint, 20 more
+  auto first = make(fa);
+  first->initialize(0);
+  t = 0;
+  for (int k = 0; k < 20; ++k, t += dt) first->advance(t, dt, timers);
+  std::stringstream state;
+  first->save_state(state);
+  auto b = make(fb);
+  copy_checkpoint_fields(*first->bodies()[0], *b->bodies()[0]);
+  b->load_state(state);
+  b->initialize(t);
+  for (int k = 20; k < 40; ++k, t += dt) b->advance(t, dt, timers);
+
+  const ParticleSet& pa = *a->bodies()[0];
+  const ParticleSet& pb = *b->bodies()[0];
+  for (std::size_t i = 0; i < pa.size(); ++i) {
+    ASSERT_EQ(pa.x()[i], pb.x()[i]) << i;
+    ASSERT_EQ(pa.z()[i], pb.z()[i]) << i;
+  }
+  std::map<std::string, double> ea, eb;
+  a->energies(ea);
+  b->energies(eb);
+  for (const auto& [k, v] : ea) EXPECT_EQ(v, eb[k]) << k;
+  Counters cb;
+  b->counters(cb);
+  EXPECT_EQ(ca["pd.broken_bonds"], cb["pd.broken_bonds"]);
+}
+
+TEST(PdModule, DisagreeingFractureKeysAreAnError) {
+  auto file = CaseFile::from_string(R"(
+structures:
+  - name: plate
+    spacing: 1.0e-3
+    material: {density: 8000, youngs_modulus: 1.91e11, poisson_ratio: 0.25, fracture_energy: 6.91e4, critical_stretch: 0.02}
+    shape: {box: {min: [0, 0, 0], max: [0.01, 0.01, 0.01]}}
+)");
+  EXPECT_THROW(make_pd_module(file->root().child("structures"), GlobalSettings{}), InputError);
+}
+
+TEST(PdModule, BondBasedRejectsOtherPoissonRatios) {
+  auto file = CaseFile::from_string(R"(
+structures:
+  - name: plate
+    model: bb
+    spacing: 1.0e-3
+    material: {density: 8000, youngs_modulus: 1.91e11, poisson_ratio: 0.3}
+    shape: {box: {min: [0, 0, 0], max: [0.01, 0.01, 0.01]}}
+)");
+  EXPECT_THROW(make_pd_module(file->root().child("structures"), GlobalSettings{}), InputError);
+}
+
+}  // namespace
+}  // namespace mpspd::pd

@@ -1,0 +1,40 @@
+#!/bin/bash
+# MPS fluid validation (docs/validation.md, section "MPS fluid"): still-water tank,
+# column collapse (Martin and Moyce 1952), SPHERIC test 2 (Kleefsman et al. 2005);
+# writes plots to docs/figures/mps_*.png and the table into docs/validation.md.
+#   validation/run_mps.sh [BUILD_DIR] [OUT_DIR]
+# A run that already completed in OUT_DIR is reused (FORCE=1 reruns). FINE=1 adds
+# SPHERIC-2 at dp 0.025 m (about 8x the work of 0.05). COLUMN_DP sets the column's
+# spacing (default: the case's 0.004 m). Extra `mpspd run` options: MPSPD_ARGS.
+set -euo pipefail
+ROOT=$(cd "$(dirname "$0")/.." && pwd)
+BUILD=${1:-$ROOT/build}
+OUT=${2:-$ROOT/runs/validation_mps}
+export OMP_NUM_THREADS=${OMP_NUM_THREADS:-2}
+# Threads that sleep at barriers: on a shared machine spinning threads steal the cores.
+export OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-passive}
+mkdir -p "$OUT"
+
+run() {  # name case [options]
+  local name=$1 case=$2
+  shift 2
+  if [ -z "${FORCE:-}" ] && grep -q '"status": "completed"' "$OUT/$name/summary.json" 2>/dev/null; then
+    echo "== $name: reusing $OUT/$name"
+    return
+  fi
+  echo "== $name: $BUILD/mpspd run $ROOT/cases/$case.yaml -o $OUT/$name $* ${MPSPD_ARGS:-}"
+  # shellcheck disable=SC2086
+  "$BUILD/mpspd" run "$ROOT/cases/$case.yaml" -o "$OUT/$name" --quiet "$@" ${MPSPD_ARGS:-}
+}
+
+run hydrostatic hydrostatic_tank
+if [ -n "${COLUMN_DP:-}" ]; then
+  run column dam_break_column --set "fluid.spacing=$COLUMN_DP"
+else
+  run column dam_break_column
+fi
+run spheric2_dp0.05 dam_break_obstacle
+if [ -n "${FINE:-}" ]; then
+  run spheric2_dp0.025 dam_break_obstacle --set fluid.spacing=0.025
+fi
+/usr/bin/python3 "$ROOT/validation/mps/report.py" "$OUT" "$ROOT"
