@@ -1,32 +1,22 @@
 #include "app/module_factory.hpp"
 
-#if __has_include("mps/mps_module.hpp")
+#include "coupling/fsi_module.hpp"
 #include "mps/mps_module.hpp"
-#define MPSPD_HAVE_MPS 1
-#endif
-#if __has_include("pd/pd_module.hpp")
 #include "pd/pd_module.hpp"
-#define MPSPD_HAVE_PD 1
-#endif
 
 namespace mpspd {
 
 std::vector<std::unique_ptr<Module>> build_modules(const ConfigNode& root, const GlobalSettings& global) {
   std::vector<std::unique_ptr<Module>> modules;
-  if (auto fluid = root.find("fluid")) {
-#ifdef MPSPD_HAVE_MPS
-    modules.push_back(mps::make_mps_module(*fluid, global));
-#else
-    fluid->fail("this build has no MPS fluid solver");
-#endif
+  if (root.has("coupling")) {
+    // One module owns both solvers: the coupling decides the order of their steps.
+    if (!root.has("fluid") || !root.has("structures"))
+      root.fail_key("coupling", "a coupled case needs both a 'fluid' section and 'structures'");
+    modules.push_back(coupling::make_fsi_module(root, global));
+    return modules;
   }
-  if (auto structures = root.find("structures")) {
-#ifdef MPSPD_HAVE_PD
-    modules.push_back(pd::make_pd_module(*structures, global));
-#else
-    structures->fail("this build has no peridynamic solver");
-#endif
-  }
+  if (auto fluid = root.find("fluid")) modules.push_back(mps::make_mps_module(*fluid, global));
+  if (auto structures = root.find("structures")) modules.push_back(pd::make_pd_module(*structures, global));
   return modules;
 }
 
