@@ -124,6 +124,9 @@ if have("column"):
         "|---|---|---|---|---|",
     ]
     lines += [f"| {k} | {tr:.2f} | {zr:.3f} | {zm:.3f} | {100 * e:+.1f} % |" for k, tr, zr, zm, e in rows]
+    if abs(dp - 0.004) > 1e-12:
+        lines += ["", f"Run at dp {dp} m (`COLUMN_DP={dp} validation/run_mps.sh`), not the case's 0.004 m: the 0.004 m run "
+                  "(40k fluid particles) did not fit the time available on the shared machine."]
     lines += ["", f"Largest error {100 * worst:.1f} % (criterion 10 %).", "",
               "![column](figures/mps_column_front.png)", ""]
     if s:

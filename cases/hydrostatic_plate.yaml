@@ -1,0 +1,55 @@
+# Hydrostatic water column on a clamped elastic plate (paper section 3.3.2, Table 7;
+# Fourey et al. 2017, 3D form of Khayyer et al. 2022b). A 0.4 m span aluminium plate
+# 0.04 m thick, clamped at both ends (0.04 m beyond the span, more than one horizon,
+# under the side walls), carries a 0.6 m water column between rigid walls. The plate is
+# 0.04 m wide (y; the paper gives no width) and held in y (plane strain: the plate strip of
+# the analytic solution), so the width does not enter the result.
+# Settled mid-span deflection q L^4 / (384 D) = 1.14e-6 m, q = water + plate weight
+# (6945 Pa), D = E h^3 / (12 (1 - nu^2)).
+# Parameters: Table 7 (MPS dp 0.01 m, dt 1e-3 s, rho 1000, viscosity 8.9e-5; PD rho 2700,
+# E 67.5 GPa, nu 0.34, dt 2e-6 s, spacings 0.01 (default, PtoP-able), 8e-3, 6.667e-3).
+# Finer PD (KFBI): --set structures.0.spacing=8.0e-3  (dp/dx = 1.25) or 6.667e-3 (1.5);
+#   PtoP: --set coupling.method=ptop (needs structures.0.spacing = fluid.spacing).
+# The paper runs to about 4 s; time.end 0.5 s here (the plate's period is ~2 ms, it follows
+# the pressure; the fluid settles in ~0.2 s): --set time.end=4 for the paper's run.
+# Validation: validation/coupling/hydrostatic_plate.py (validation/run_coupling.sh).
+name: hydrostatic_plate
+description: Hydrostatic 0.6 m water column on a clamped 0.4 m aluminium plate (MPS-PD, Table 7)
+domain: {min: [-0.1, -0.1, -0.15], max: [0.5, 0.2, 0.8]}
+gravity: [0, 0, -9.81]
+time: {end: 0.5, dt: 1.0e-3}
+output: {interval: 0.05, probe_interval: 2.0e-3}
+fluid:
+  spacing: 0.01
+  density: 1000
+  viscosity: 8.9e-5
+  regions:
+    - box: {min: [0, 0, 0], max: [0.4, 0.04, 0.6]}
+  walls:
+    # end walls standing on the clamped ends of the plate; front and back walls over the
+    # whole length, reaching below the plate (no gap at the tank's corners)
+    - {box: {min: [-0.04, 0, 0], max: [0, 0.04, 0.62]}, layers: 3}
+    - {box: {min: [0.4, 0, 0], max: [0.44, 0.04, 0.62]}, layers: 3}
+    - {box: {min: [-0.04, -0.04, -0.08], max: [0.44, 0, 0.62]}, layers: 3}
+    - {box: {min: [-0.04, 0.04, -0.08], max: [0.44, 0.08, 0.62]}, layers: 3}
+  ppe: {gamma: 0.01, tolerance: 1.0e-6, preconditioner: jacobi}
+  escape: stop
+structures:
+  - name: plate
+    model: osb
+    spacing: 0.01
+    time_step: 2.0e-6
+    material: {density: 2700, youngs_modulus: 67.5e9, poisson_ratio: 0.34, fracture_criterion: none}
+    shape: {box: {min: [-0.04, 0, -0.04], max: [0.44, 0.04, 0]}}
+    clamps:
+      - region: {box: {min: [-0.1, -0.1, -0.1], max: [0, 0.2, 0.1]}}
+      - region: {box: {min: [0.4, -0.1, -0.1], max: [0.5, 0.2, 0.1]}}
+      # plane strain: no motion across the width
+      - region: {box: {min: [-0.1, -0.1, -0.1], max: [0.5, 0.2, 0.1]}}
+        components: [y]
+coupling:
+  method: kfbi
+  radius: 2
+probes:
+  - {name: mid_uy, kind: displacement, body: plate, component: z, at: [0.2, 0.02, -0.02]}
+  - {name: fluid_force_z, kind: sum, body: plate, field: force, component: z}

@@ -1,0 +1,53 @@
+#!/bin/bash
+# Coupled MPS-PD validation (docs/validation.md, section "Coupling"): runs the coupled
+# cases at resolutions this machine runs in minutes and writes plots (docs/img/) and the
+# table of docs/validation.md's Coupling section.
+#   validation/run_coupling.sh [BUILD_DIR] [OUT_DIR] [CASE ...]
+# CASE: hp_ptop hp_kfbi hp_kfbi125 hp_kfbi15 gate baffle_fracture (default all).
+# A run that already completed in OUT_DIR is reused (FORCE=1 reruns it). Extra
+# `mpspd run` options for every case: MPSPD_ARGS. HP_END sets the hydrostatic runs' end
+# time (default 0.15 s; the paper runs 4 s).
+set -euo pipefail
+ROOT=$(cd "$(dirname "$0")/.." && pwd)
+BUILD=${1:-$ROOT/build}
+OUT=${2:-$ROOT/runs/validation_coupling}
+shift $(( $# > 2 ? 2 : $# ))
+CASES=${*:-hp_ptop hp_kfbi hp_kfbi125 hp_kfbi15 gate baffle_fracture}
+export OMP_NUM_THREADS=${OMP_NUM_THREADS:-2}
+export OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-passive}
+HP_END=${HP_END:-0.15}
+mkdir -p "$OUT"
+
+run() {  # name case [options]
+  local name=$1 case=$2
+  shift 2
+  if [ -z "${FORCE:-}" ] && grep -q '"status": "completed"' "$OUT/$name/summary.json" 2>/dev/null; then
+    echo "== $name: reusing $OUT/$name"
+    return
+  fi
+  echo "== $name: $BUILD/mpspd run $ROOT/cases/$case.yaml -o $OUT/$name $* ${MPSPD_ARGS:-}"
+  # shellcheck disable=SC2086
+  "$BUILD/mpspd" run "$ROOT/cases/$case.yaml" -o "$OUT/$name" --quiet "$@" ${MPSPD_ARGS:-} || \
+    echo "== $name: run failed (status $?)"
+}
+
+for c in $CASES; do
+  case $c in
+    # hydrostatic plate (Table 7): dp = 0.01 m, PD dx = 0.01 (PtoP and KFBI), 8e-3, 6.667e-3
+    hp_ptop) run hp_ptop hydrostatic_plate --set coupling.method=ptop --set time.end="$HP_END" ;;
+    hp_kfbi) run hp_kfbi hydrostatic_plate --set time.end="$HP_END" ;;
+    hp_kfbi125) run hp_kfbi125 hydrostatic_plate --set structures.0.spacing=8.0e-3 --set time.end="$HP_END" ;;
+    hp_kfbi15) run hp_kfbi15 hydrostatic_plate --set structures.0.spacing=6.6667e-3 \
+                 --set structures.0.time_step=1.0e-6 --set time.end="$HP_END" ;;
+    # elastic gate (Table 6) coarsened: dp = 5 mm, PD dx = 2.5 mm (two particles across the
+    # 5 mm gate would be too few: see docs/validation.md)
+    gate) run gate elastic_gate --set fluid.spacing=0.005 --set structures.0.spacing=1.25e-3 \
+            --set time.end=0.4 ;;
+    # baffle with fracture (Table 9, s0 = 0.127) coarsened: dp = 6 mm, dx = 3 mm
+    baffle_fracture) run baffle_fracture elastic_baffle_fracture --set fluid.spacing=0.006 \
+            --set structures.0.spacing=3.0e-3 --set time.end=0.4 ;;
+    *) echo "unknown case '$c'" >&2; exit 1 ;;
+  esac
+done
+
+/usr/bin/python3 "$ROOT/validation/coupling/report.py" "$OUT" "$ROOT"
