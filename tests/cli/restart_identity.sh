@@ -27,8 +27,45 @@ check_case() {  # check_case LABEL CASE END HALF [--set ...]
   if [ $bad -eq 0 ]; then echo "ok   $label: restarted run identical ($(ls "$a"/vtu | wc -l) frames)"; else echo "FAIL $label"; fails=$((fails + 1)); fi
 }
 
-[ -f "$src/cases/hydrostatic_tank.yaml" ] && check_case mps cases/hydrostatic_tank.yaml 0.04 0.02 --set output.interval=0.01 --set fluid.spacing=0.02
-[ -f "$src/cases/cantilever_plate.yaml" ] && check_case pd cases/cantilever_plate.yaml 0.002 0.001 --set output.interval=0.0005
+# Interrupted by SIGINT once the run is stepping, then restarted: identical whatever the
+# step it stopped at (adaptive time steps included).
+check_interrupt() {  # check_interrupt LABEL CASE [--set ...]
+  local label=$1 case_file=$2
+  shift 2
+  local a=$tmp/$label-int-full b=$tmp/$label-int-split
+  "$mpspd" run "$src/$case_file" -o "$a" -j 2 -q "$@" || { echo "FAIL $label: full run"; fails=$((fails + 1)); return; }
+  "$mpspd" run "$src/$case_file" -o "$b" -j 2 -q "$@" &
+  local pid=$!
+  # Wait until it has written a few probe rows, then interrupt it.
+  for _ in $(seq 1 600); do
+    [ -f "$b/probes.csv" ] && [ "$(wc -l <"$b/probes.csv")" -gt 4 ] && break
+    sleep 0.05
+  done
+  kill -INT $pid 2>/dev/null
+  wait $pid
+  local rc=$?
+  if [ $rc -eq 0 ]; then
+    echo "note $label: the run finished before the interrupt arrived; restart checked on the final checkpoint only"
+  elif [ $rc -ne 130 ]; then
+    echo "FAIL $label: interrupted run exited $rc (want 130)"; fails=$((fails + 1)); return
+  fi
+  "$mpspd" run "$src/$case_file" -o "$b" -j 2 -q "$@" --restart "$b/checkpoint.chk" || { echo "FAIL $label: restart"; fails=$((fails + 1)); return; }
+  local bad=0
+  # The results, not the checkpoint bytes: diagnostic counters (neighbour-list builds)
+  # may count the extra rebuild a restart makes.
+  for f in "$a"/vtu/*.vtu; do
+    cmp -s "$f" "$b/vtu/$(basename "$f")" || { echo "  differs: vtu/$(basename "$f")"; bad=1; }
+  done
+  for f in probes.csv energy.csv; do cmp -s "$a/$f" "$b/$f" || { echo "  differs: $f"; bad=1; }; done
+  if [ $bad -eq 0 ]; then echo "ok   $label: interrupted (exit $rc) and restarted run identical"; else echo "FAIL $label"; fails=$((fails + 1)); fi
+}
+
+# Stopped at an end time with a fixed step, restarted with a later end time.
+check_case mps cases/hydrostatic_tank.yaml 0.04 0.02 --set output.interval=0.01 --set fluid.spacing=0.02 \
+  --set time.dt_max=null --set time.dt=0.002
+check_case pd cases/cantilever_plate.yaml 0.002 0.001 --set output.interval=0.0005 --set time.dt=2e-5
+check_interrupt mps cases/hydrostatic_tank.yaml --set fluid.spacing=0.02 --set time.end=0.2 \
+  --set output.interval=0.1 --set output.probe_interval=0.004
 
 if [ "$fails" -ne 0 ]; then echo "$fails restart checks failed"; exit 1; fi
 echo "all restart checks passed"

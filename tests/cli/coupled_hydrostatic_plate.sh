@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# Coupled MPS-PD hydrostatic plate, coarse (cases/hydrostatic_plate.yaml at dp = dx = 0.02 m,
+# 0.1 s, PtoP and KFBI): the run completes, the plate deflects downwards, and the plate is
+# in equilibrium: the PD `force` field summed over the whole plate (fluid force on the free
+# particles + the clamps' reactions, which take everything the clamped particles feel) must
+# average, over the second half of the run, to the plate's weight M g = 20.34 N within 5 %
+# (the plate's own vibration, period ~1 ms, averages out; a force lost between the fluid
+# force, the PD sub-steps and the reactions would show here).
+# Printed, not checked: the fluid force on the span against the water's weight rho g H L W
+# (94.2 N); it is low at this resolution (docs/validation.md, Coupling: fluid leaking at the
+# plate-wall junction and tilted normals at the plate's edges).
+# usage: coupled_hydrostatic_plate.sh MPSPD SOURCE_DIR
+set -u
+mpspd=$1
+src=$2
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+fails=0
+for method in ptop kfbi; do
+  out=$tmp/$method
+  if ! OMP_WAIT_POLICY=passive "$mpspd" run "$src/cases/hydrostatic_plate.yaml" -o "$out" -j 2 -q \
+      --set time.end=0.1 --set fluid.spacing=0.02 --set structures.0.spacing=0.02 \
+      --set structures.0.time_step=2.5e-6 --set coupling.method=$method --set output.interval=0.1 \
+      --set "probes.1.region.box.min=[-0.1,-0.1,-0.1]" --set "probes.1.region.box.max=[0.5,0.2,0.1]" \
+      >"$tmp/$method.log" 2>&1; then
+    echo "FAIL $method: run"; cat "$tmp/$method.log"; fails=$((fails + 1)); continue
+  fi
+  /usr/bin/python3 - "$out/probes.csv" "$method" <<'PY' || fails=$((fails + 1))
+import sys
+import numpy as np
+d = np.genfromtxt(sys.argv[1], delimiter=",", names=True)
+t, f, u = d["time"], d["span_force_z"], d["mid_uy"]   # span_force_z: set to the whole plate here
+m = t >= 0.5 * t[-1]
+weight = 2700 * 9.81 * 0.48 * 0.04 * 0.04
+F = np.mean(f[m])
+w = -np.mean(u[m])
+ok = abs(F / weight - 1) <= 0.05 and w > 0
+print("%s %s: sum of PD force over the plate %.3f N (weight %.3f N, %+.2f %%), mean deflection %.3g m (down)"
+      % ("ok  " if ok else "FAIL", sys.argv[2], F, weight, 100 * (F / weight - 1), w))
+sys.exit(0 if ok else 1)
+PY
+done
+exit $fails
