@@ -1,11 +1,13 @@
 // PD speed: an intact 40 x 40 x 40 cubic block (delta = 3.015 dx, state-based and
 // bond-based) stepped 100 times. Reports bond updates per second (bond entries,
 // i.e. both directions of every bond, times steps, over the stepping wall time)
-// and bytes of memory per bond entry. docs/performance.md records the figures.
+// and bytes of memory per bond entry; the state-based model with and without the
+// surface correction. docs/performance.md records the figures.
 //   OMP_NUM_THREADS=2 OMP_WAIT_POLICY=passive build/bench/bench_pd_block
 #include <benchmark/benchmark.h>
 
 #include <chrono>
+#include <ctime>
 #include <cmath>
 
 #include "pd/pd_solver.hpp"
@@ -34,33 +36,40 @@ Body block(Model model, int n) {
   return b;
 }
 
-void run(benchmark::State& state, Model model) {
+void run(benchmark::State& state, Model model, bool corrected = true) {
   const int n = 40, steps = 100;
   PdSolver solver;
-  solver.add_body(block(model, n));
+  solver.add_body(block(model, n)).set_surface_correction(corrected);
   solver.initialize(0);
   const double dt = 0.5 * solver.stable_dt();
   const Body& b = solver.bodies()[0];
-  double seconds = 0;
+  double seconds = 0, cpu = 0;
   for (auto _ : state) {
     const auto t0 = std::chrono::steady_clock::now();
+    const std::clock_t c0 = std::clock();
     for (int k = 0; k < steps; ++k) solver.step(dt);
     seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    cpu += double(std::clock() - c0) / CLOCKS_PER_SEC;
   }
   const double entries = double(b.bonds().bonds());
   state.counters["particles"] = double(b.particles().size());
   state.counters["bond_entries"] = entries;
   state.counters["bond_updates_per_s"] = entries * steps * state.iterations() / seconds;
+  // per second of CPU time of all threads: what a core gives when it is not shared
+  state.counters["bond_updates_per_cpu_s"] = entries * steps * state.iterations() / cpu;
   state.counters["bond_bytes_per_entry"] = double(b.bonds().memory_bytes()) / entries;
+  // + the solver's per-particle arrays (19 doubles and a flag, see pd_body.hpp)
   state.counters["all_bytes_per_entry"] = double(b.bonds().memory_bytes() + b.particles().memory_bytes() +
-                                                  b.particles().size() * 8 * 9) / entries;
+                                                  b.particles().size() * (8 * 19 + 1)) / entries;
 }
 
 void BM_PdBlockOsb(benchmark::State& state) { run(state, Model::osb); }
+void BM_PdBlockOsbPlain(benchmark::State& state) { run(state, Model::osb, false); }
 void BM_PdBlockBb(benchmark::State& state) { run(state, Model::bb); }
 
 }  // namespace
 
 BENCHMARK(BM_PdBlockOsb)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_PdBlockOsbPlain)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_PdBlockBb)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK_MAIN();

@@ -14,7 +14,7 @@ name: default
 description: Dam break breaking an elastic baffle (coarse MPS-PD with fracture and contact)
 domain: {min: [-0.05, -0.05, -0.05], max: [0.64, 0.11, 0.5]}
 gravity: [0, 0, -9.81]
-time: {end: 0.4, dt: 5.0e-4}
+time: {end: 0.32, dt: 5.0e-4}
 output: {interval: 0.01, probe_interval: 2.5e-3}
 fluid:
   spacing: 7.5e-3

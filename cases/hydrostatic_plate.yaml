@@ -52,4 +52,7 @@ coupling:
   radius: 2
 probes:
   - {name: mid_uy, kind: displacement, body: plate, component: z, at: [0.2, 0.02, -0.02]}
-  - {name: fluid_force_z, kind: sum, body: plate, field: force, component: z}
+  # the fluid's force on the span (the PD `force` field: coupling force + loads; the clamps'
+  # reactions are outside the region): -rho g H L W = -94.2 N for a hydrostatic column
+  - {name: span_force_z, kind: sum, body: plate, field: force, component: z,
+     region: {box: {min: [0.0, -0.1, -0.1], max: [0.4, 0.2, 0.1]}}}

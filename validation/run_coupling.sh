@@ -45,7 +45,7 @@ for c in $CASES; do
             --set time.end=0.4 ;;
     # baffle with fracture (Table 9, s0 = 0.127) coarsened: dp = 6 mm, dx = 3 mm
     baffle_fracture) run baffle_fracture elastic_baffle_fracture --set fluid.spacing=0.006 \
-            --set structures.0.spacing=3.0e-3 --set time.end=0.4 ;;
+            --set structures.0.spacing=3.0e-3 --set time.end=0.3 ;;
     *) echo "unknown case '$c'" >&2; exit 1 ;;
   esac
 done

@@ -394,6 +394,7 @@ class FsiModule : public Module {
     const double* g[3];
     double* nrm[3] = {L.mps_normal[0].data(), L.mps_normal[1].data(), L.mps_normal[2].data()};
     structural_normals(L.force(), cptr(L.g, g), nrm);
+    wetted_normals(L, nrm);
     const double* cn[3] = {nrm[0], nrm[1], nrm[2]};
     double* f[3] = {L.mps_force[0].data(), L.mps_force[1].data(), L.mps_force[2].data()};
     const double dp = fluid_->params().dp;
@@ -403,6 +404,75 @@ class FsiModule : public Module {
     double* ff[3] = {L.fluid_force[0].data(), L.fluid_force[1].data(), L.fluid_force[2].data()};
     const double* cf[3] = {f[0], f[1], f[2]};
     distribute(L.force(), cf, ff, 3);
+  }
+
+  // Wetted normals. The normal from the PD family imbalance (structural_normals) sees the
+  // structure alone: where a face of it lies against a rigid wall (a plate's side against the
+  // tank, a base in the floor) the particles along that edge get the bisector of the wet and
+  // the dry face, and the dry face's own wall particles (in the PPE when fluid is near) a
+  // normal into the wall. The fluid sees the union of all solids - the MPS walls set: tank
+  // walls, obstacles and every structure's particles. Here each wall particle of the link
+  // takes the outward normal of that union, -s / |s| with s = sum_j (r_j - r_i) (re / r - 1)
+  // over the wall particles within re = 2.01 dp; where |s| is below half of a flat face's
+  // (the particle is inside the union: a dry face against a wall), the normal is zero and
+  // the particle passes no force. Faces of the structure alone (the plate's top, a baffle's
+  // sides, open crack faces) keep their direction to within the lattice's discreteness.
+  // A face is wet only where fluid is in front of it: a wall particle with no fluid particle
+  // within re on the side its normal points to passes no force either. (The PPE gives a
+  // pressure to every wall particle within the Laplacian support, 4.1 dp, of the fluid: the
+  // dry underside of a structure thinner than that would otherwise be pushed by the water
+  // above it.)
+  void wetted_normals(const Link& L, double* const nrm[3]) {
+    ParticleSet& w = fluid_->walls();
+    const ParticleSet& fl = fluid_->fluid();
+    if (L.n() == 0) return;
+    const double dp = fluid_->params().dp, re = 2.01 * dp;
+    wall_grid_.build(w.x(), w.y(), w.z(), w.size(), re, w.bounds());
+    if (fl.size()) fluid_grid_.build(fl.x(), fl.y(), fl.z(), fl.size(), re, fl.bounds());
+    const std::int32_t* type = w.integer(w.find_int("type"));
+    const double flat = flat_face_imbalance(re, dp);
+    const CellGrid& grid = wall_grid_;
+    const CellGrid& fgrid = fluid_grid_;
+    const bool any_fluid = fl.size() > 0;
+#pragma omp parallel for schedule(static)
+    for (std::size_t k = 0; k < L.n(); ++k) {
+      const std::size_t i = L.begin + k;
+      if (type[i] != 1) continue;
+      const Vec3 p = w.position(i);
+      Vec3 sum{};
+      grid.for_each_candidate(p, re, [&](std::uint32_t j) {
+        if (j == i) return;
+        const Vec3 d = w.position(j) - p;
+        const double r = std::sqrt(norm2(d));
+        if (r >= re || r <= 0) return;
+        sum = sum + d * (re / r - 1);
+      });
+      const double m = std::sqrt(norm2(sum));
+      Vec3 n = m > 0.5 * flat ? sum * (-1.0 / m) : Vec3{};
+      if (m > 0.5 * flat) {
+        bool wet = false;
+        if (any_fluid)
+          fgrid.for_each_candidate(p, re, [&](std::uint32_t j) {
+            const Vec3 d = fl.position(j) - p;
+            if (norm2(d) < re * re && dot(d, n) > 0) wet = true;
+          });
+        if (!wet) n = Vec3{};
+      }
+      nrm[0][k] = n.x, nrm[1][k] = n.y, nrm[2][k] = n.z;
+    }
+  }
+
+  // |s| of wetted_normals for a particle of a flat face of a full lattice.
+  static double flat_face_imbalance(double re, double dp) {
+    const int m = int(std::ceil(re / dp));
+    double s = 0;
+    for (int a = -m; a <= m; ++a)
+      for (int b = -m; b <= m; ++b)
+        for (int c = -m; c < 0; ++c) {
+          const double r = dp * std::sqrt(double(a * a + b * b + c * c));
+          if (r < re) s += -c * dp * (re / r - 1);
+        }
+    return s;
   }
 
   // coupling_force = fluid force (frozen over the sub-steps) + contact forces. The PD step
@@ -479,6 +549,7 @@ class FsiModule : public Module {
   std::size_t map_rebuilds_ = 0;
   Vec3 last_fluid_force_, fluid_force_total_;
   std::vector<Vec3> scratch_vec_;
+  CellGrid wall_grid_, fluid_grid_;  // the MPS walls and fluid sets, for wetted_normals
   std::vector<std::uint32_t> scratch_u32_;
 };
 

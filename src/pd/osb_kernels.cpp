@@ -97,7 +97,12 @@ void PdSolver::dilatation_tensor(Body& b, std::size_t a) {
     return t[0] * n.x * n.x + t[1] * n.y * n.y + t[2] * n.z * n.z +
            2 * (t[3] * n.y * n.z + t[4] * n.x * n.z + t[5] * n.x * n.y);
   };
-  if (m > 0 && b.surface_correction_) {
+  // Only families cut by the body's faces are corrected: once a bond of the particle
+  // breaks it keeps the plain sums (a family shrunk by a crack can be too lopsided for
+  // the 6 x 6 systems; the plain weights stay stable and energy-consistent).
+  bool whole = true;
+  for (std::uint32_t k = fam.offset[a]; k < fam.offset[a + 1]; ++k) whole = whole && fam.intact[k];
+  if (m > 0 && b.surface_correction_ && whole) {
     FamilyMoments fm;
     for (std::uint32_t k = fam.offset[a]; k < fam.offset[a + 1]; ++k) {
       if (!fam.intact[k]) continue;
