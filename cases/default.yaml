@@ -1,11 +1,14 @@
 # The quick-start case: a dam break breaks an elastic baffle (coarse 3D MPS-PD with
-# fracture and contact; about 2-4 minutes on 2 cores). It is cases/elastic_baffle_fracture.yaml
-# (paper section 3.3.4, Table 9, s0 = 0.127, baffle 0.012 m thick) at a coarse resolution:
+# fracture and contact; 298 s wall on this project's 2 cores while shared, 152 s of CPU per
+# core; damage from t = 0.185 s, 877 bonds broken by the end). It is cases/elastic_baffle_fracture.yaml
+# (paper section 3.3.4, Table 9, baffle 0.012 m thick) at a coarse resolution:
 # fluid dp = 7.5 mm (the paper: 2 mm; 8 particles across the 0.06 m tank, two layers of
 # MPS structural particles inside the baffle), PD dx = 4 mm (1.5 mm; 3 PD particles
 # through the thickness, lattice origin shifted to fit the baffle); fluid step 5e-4 s (the
 # paper 2.5e-4; CFL about 0.16 here) with 20 PD sub-steps of 2.5e-5 s (the stable PD step
-# is 2e-4 s at this dx).
+# is 2e-4 s at this dx); critical stretch scaled to the coarse lattice (see material).
+# With --set structures.0.material.critical_stretch=0.127 (Table 9 as printed) the baffle bends
+# (tip 0.050 m at 0.235 s) but no bond breaks at this resolution.
 # Open runs/default/fluid.pvd, walls.pvd and baffle.pvd in ParaView; colour the baffle by
 # `damage` (0 intact, 1 all bonds broken) and the fluid by `pressure`.
 # Finer: --set fluid.spacing=0.004 --set structures.0.spacing=2.0e-3 --set structures.0.origin=[0,0,0]
@@ -34,7 +37,10 @@ structures:
     origin: [0.002, 0.002, 0]
     time_step: 2.5e-5
     material: {density: 2500, youngs_modulus: 1.0e6, poisson_ratio: 0.0,
-               fracture_energy: 97.9, critical_stretch: 0.127, fracture_criterion: critical_stretch}
+               # s0 of Table 9 (0.127) scaled to the outer particle layer: with 3 particles through
+               # the 12 mm thickness their centres lie 4 mm from the mid-plane, not 6 mm, so the
+               # bending stretch they see at the clamp is 4/6 of the surface's: 0.127 * 4/6 = 0.085
+               critical_stretch: 0.085, fracture_criterion: critical_stretch}
     shape: {box: {min: [0.286, 0.01, -0.012], max: [0.298, 0.05, 0.08]}}
     clamps:
       - region: {box: {min: [0.28, 0, -0.02], max: [0.31, 0.06, 0]}}

@@ -134,3 +134,28 @@ TEST(FsiModule, FragmentLandsOnAContactObstacle) {
     listed |= line == "contact obstacles: shelf, fluid.walls[0]";
   EXPECT_TRUE(listed);
 }
+
+// A block standing on the tank floor under water: its base is dry (against the floor), so
+// the fluid can only push it down (pressure on the top face) and sideways (the sides cancel).
+// The base's MPS wall particles are within the PPE's support of the water and get a
+// pressure; the wetted normals (the union of all solids has no face there) keep it from
+// pushing the block up.
+TEST(FsiModule, DryBaseOnTheFloorIsNotPushedUp) {
+  std::string text = tank_case("  method: kfbi\n  radius: 2\n");
+  const std::string from = "min: [0.02, 0.02, 0.02], max: [0.04, 0.04, 0.04]";
+  const auto at = text.find(from);
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, from.size(), "min: [0.02, 0.02, 0.0], max: [0.04, 0.04, 0.02]");
+  auto file = CaseFile::from_string(text);
+  auto module = coupling::make_fsi_module(file->root(), settings());
+  module->initialize(0);
+  PhaseTimers timers;
+  for (int step = 0; step < 5; ++step) module->advance(step * 1e-3, 1e-3, timers);
+  Counters k;
+  module->counters(k);
+  const Vec3 fluid{k["fsi.fluid_force_x"], k["fsi.fluid_force_y"], k["fsi.fluid_force_z"]};
+  ASSERT_TRUE(std::isfinite(fluid.z));
+  EXPECT_LT(fluid.z, 0.0);
+  EXPECT_LT(std::abs(fluid.x), 1e-6 + 1e-3 * std::abs(fluid.z));
+  EXPECT_LT(std::abs(fluid.y), 1e-6 + 1e-3 * std::abs(fluid.z));
+}

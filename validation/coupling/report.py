@@ -49,6 +49,14 @@ def status(run):
     return s.get("status", "?")
 
 
+def run_note(run):
+    """optional free text about a run (e.g. which build made it): RUN/note.txt"""
+    try:
+        return "; " + open(os.path.join(run, "note.txt")).read().strip()
+    except OSError:
+        return ""
+
+
 def wall(run):
     s = summary(run)
     return float(s["wall_time_s"]) if s else float("nan")
@@ -66,7 +74,8 @@ def hp_analytic():
 
 def hydrostatic(out, rows, figdir):
     ref = hp_analytic()
-    runs = [("hp_ptop", "PtoP, dp/dx = 1"), ("hp_kfbi", "KFBI, dp/dx = 1"),
+    runs = [("hp_ptop", "PtoP, dp/dx = 1"), ("hp_ptop_oldnormals", "PtoP, dp/dx = 1 (PD normals)"),
+            ("hp_kfbi", "KFBI, dp/dx = 1"),
             ("hp_kfbi125", "KFBI, dp/dx = 1.25"), ("hp_kfbi15", "KFBI, dp/dx = 1.5")]
     fig1, ax1 = plt.subplots(figsize=(7, 3.5))
     fig2, ax2 = plt.subplots(figsize=(7, 3.5))
@@ -95,7 +104,7 @@ def hydrostatic(out, rows, figdir):
             err="%.1f %%" % (100 * abs(settled / ref - 1)), tol="10 %",
             ok="yes" if abs(settled / ref - 1) <= 0.10 else "no",
             note="mean over t = %.2g-%.2g s; energy drift (E_T - E_T0)/E_T0 at the end %.2e; %s, %.0f s wall"
-                 % (0.5 * t[-1], t[-1], drift[-1], s.get("status") if s else "?", wall(run))))
+                 % (0.5 * t[-1], t[-1], drift[-1], s.get("status") if s else "?", wall(run)) + run_note(run)))
     ax1.axhline(ref * 1e6, color="k", ls="--", label="plate theory 1.14e-6 m")
     ax1.axhline(1.1 * ref * 1e6, color="grey", ls=":", lw=0.8)
     ax1.axhline(0.9 * ref * 1e6, color="grey", ls=":", lw=0.8, label="+-10 %")
@@ -168,14 +177,14 @@ def baffle(out, root, rows, figdir, name, label):
     rows.append(dict(case=label, what="time damage starts (s)", value="%.3f" % onset, ref="0.207 (paper)",
                      err="%+.3f s" % (onset - 0.207) if math.isfinite(onset) else "-", tol="-", ok="-",
                      note="%s; %d bonds broken by t = %.2f s; %s, %.0f s wall"
-                          % (resolution(run), broken, t[-1], status(run), wall(run))))
+                          % (resolution(run), broken, t[-1], status(run), wall(run)) + run_note(run)))
     inside = vtu_tools.fluid_inside_structure(run, "baffle")
     if inside is not None:
         worst = max(inside, key=lambda r: r[1]) if inside else (float("nan"), 0)
         rows.append(dict(case=label, what="fluid particles inside the baffle (any frame)",
                          value="%d" % worst[1], ref="0", err="-", tol="0", ok="yes" if worst[1] == 0 else "no",
-                         note="%d frames; inside = closer than dx/2 to a PD particle and farther than dx/2 from "
-                              "the PD body's surface layer; worst frame t = %.3f s" % (len(inside), worst[0])))
+                         note="%d frames (criterion: docs/validation.md, Coupling); worst frame t = %.3f s"
+                              % (len(inside), worst[0])))
     fig, axs = plt.subplots(1, 2, figsize=(10, 3.5))
     axs[0].plot(t, d["tip_ux"] * 1e3, "b-", label="MPS-PD, tip_ux (probe A)")
     refdir = os.path.join(os.path.dirname(root), "shared", "data", "reference")
