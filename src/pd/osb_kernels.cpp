@@ -125,6 +125,20 @@ void PdSolver::dilatation_tensor(Body& b, std::size_t a) {
       if (hs.allFinite() && qmin > 0.25 * 15 / m) h = hs;
     }
   }
+  // A tensor pair within round-off of the plain weights (a full family: the solves give
+  // 3/m and 15/m to about 1e-15) is set to them exactly and marked iso: the sweeps then
+  // use the scalar form (docs/performance.md, "PD structure").
+  bool iso = true;
+  if (m > 0) {
+    const double gi = 3 / m, hi = 15 / m, tol = 1e-9;
+    for (int c = 0; c < 3; ++c) iso = iso && std::abs(g[c] - gi) <= tol * gi && std::abs(h[c] - hi) <= tol * hi;
+    for (int c = 3; c < 6; ++c) iso = iso && std::abs(g[c]) <= tol * gi && std::abs(h[c]) <= tol * hi;
+    if (iso) {
+      g << gi, gi, gi, 0, 0, 0;
+      h << hi, hi, hi, 0, 0, 0;
+    }
+  }
+  b.iso_[a] = iso;
   double dv = 0;
   for (std::uint32_t k = fam.offset[a]; k < fam.offset[a + 1]; ++k)
     if (fam.intact[k]) {
@@ -166,8 +180,24 @@ void PdSolver::break_and_dilate_osb(Body& b) {
   std::uint64_t breaks = 0;
 
   // theta_a, sum_b h omega V e |xi| and the count of bonds past s0, over the intact bonds.
+  const std::uint8_t* iso = b.iso_.data();
+  double* P = b.coef_p_.data();
+  double* Mc = b.coef_m_.data();
   auto sums = [&](std::size_t a, double& th, double& sh, double& would_break) {
     const double xa = x[a], ya = y[a], za = z[a], xa0 = x0[a], ya0 = y0[a], za0 = z0[a];
+    if (iso[a]) {  // G = g I, H = h I: theta = g V sum omega |xi| e, S = mu h V (the same sum)
+      double t = 0, wb = 0;
+#pragma omp simd reduction(+ : t, wb)
+      for (std::uint32_t k = off[a]; k < off[a + 1]; ++k) {
+        const std::uint32_t j = nbr[k];
+        const double dx = x[j] - xa, dy = y[j] - ya, dz = z[j] - za;
+        const double L = len[k], e = std::sqrt(dx * dx + dy * dy + dz * dz) - L;
+        t += double(intact[k]) * influence(L, inv_d2) * L * e;
+        wb += (intact[k] & (e >= s0 * L)) ? 1.0 : 0.0;
+      }
+      th = G[0][a] * V * t, sh = mu * H[0][a] * V * t, would_break = wb;
+      return;
+    }
     const double g0 = G[0][a], g1 = G[1][a], g2 = G[2][a], g3 = G[3][a], g4 = G[4][a], g5 = G[5][a];
     const double h0 = H[0][a], h1 = H[1][a], h2 = H[2][a], h3 = H[3][a], h4 = H[4][a], h5 = H[5][a];
     double t = 0, s = 0, wb = 0;
@@ -229,6 +259,8 @@ void PdSolver::break_and_dilate_osb(Body& b) {
     }
     theta[a] = th;
     A[a] = K * th - (sh - th * mh[a] / 3) / 3;
+    P[a] = G[0][a] * A[a] - mu * H[0][a] * th / 3;  // used by plain rows, where a is iso
+    Mc[a] = mu * H[0][a];
   }
   new_breaks_ += breaks;
 }
@@ -257,10 +289,39 @@ void PdSolver::force_osb(Body& b) {
   double* W = b.strain_energy_.data();
   const double K = b.material_.bulk_modulus(), mu = b.material_.shear_modulus();
   const double V = b.volume_, inv_d2 = 1 / (b.horizon_ * b.horizon_);
+  const std::uint8_t* row_plain = b.row_plain_.data();
+  const double* P = b.coef_p_.data();
+  const double* Mc = b.coef_m_.data();
 #pragma omp parallel for schedule(static)
   for (std::size_t a = 0; a < n; ++a) {
     const double xa = x[a], ya = y[a], za = z[a], xa0 = x0[a], ya0 = y0[a], za0 = z0[a];
     const double Aa = A[a], th3 = theta[a] / 3;
+    if (row_plain[a]) {
+      // a and all its neighbours iso: T_ab + T_ba = omega V (|xi| (P_a + P_b) + e (M_a + M_b))
+      // with P = g A - mu h theta / 3, M = mu h (the general T below with q = g, n.H.n = h).
+      const double Pa = P[a], Ma = Mc[a];
+      double sx = 0, sy = 0, sz = 0, dev = 0;
+#pragma omp simd reduction(+ : sx, sy, sz, dev)
+      for (std::uint32_t k = off[a]; k < off[a + 1]; ++k) {
+        const std::uint32_t j = nbr[k];
+        const double dx = x[j] - xa, dy = y[j] - ya, dz = z[j] - za;
+        const double Y = std::sqrt(dx * dx + dy * dy + dz * dz);
+        const double L = len[k], e = Y - L;
+        const double w = double(intact[k]) * influence(L, inv_d2);
+        const double eda = e - th3 * L;
+        const double s = w * (L * (Pa + P[j]) + e * (Ma + Mc[j])) / Y;
+        sx += s * dx;
+        sy += s * dy;
+        sz += s * dz;
+        dev += w * eda * eda;
+      }
+      const double VV = V * V;
+      fx[a] = sx * VV;
+      fy[a] = sy * VV;
+      fz[a] = sz * VV;
+      W[a] = (K * theta[a] * theta[a] / 2 + Ma * V * dev / 2) * V;
+      continue;
+    }
     const double g0 = G[0][a], g1 = G[1][a], g2 = G[2][a], g3 = G[3][a], g4 = G[4][a], g5 = G[5][a];
     const double h0 = H[0][a], h1 = H[1][a], h2 = H[2][a], h3 = H[3][a], h4 = H[4][a], h5 = H[5][a];
     double sx = 0, sy = 0, sz = 0, dev = 0;

@@ -112,6 +112,12 @@ class Body {
   std::vector<double> shape_g_[6];       // dilatation tensor G (xx yy zz yz xz xy), OSB
   std::vector<double> shape_h_[6];       // deviatoric tensor H (same order), OSB
   std::vector<double> dev_volume_;       // sum_b mu n.H.n omega V |xi|^2 over intact bonds, OSB
+  // Fast path of the plain LPS (docs/performance.md): iso_ = 1 where G = 3/m I and H = 15/m I
+  // (a full or uncorrected family); row_plain_ = 1 where the particle and all its neighbours are
+  // iso (its force row needs only the neighbour's coef_p_ and coef_m_, no tensors).
+  std::vector<std::uint8_t> iso_, row_plain_;
+  std::vector<double> coef_p_;           // g A - mu h theta / 3 of the last sweep (iso particles), OSB
+  std::vector<double> coef_m_;           // mu h (iso particles), OSB
   bool surface_correction_ = true;
   double deviatoric_scale_ = 1;          // see PdSolver::deviatoric_scale
   std::vector<double> strain_energy_;    // W_a V_a of the last force evaluation (J)

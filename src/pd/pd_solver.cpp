@@ -32,6 +32,10 @@ void PdSolver::initialize(double time) {
     for (auto& g : b.shape_g_) g.assign(n, 0);
     for (auto& h : b.shape_h_) h.assign(n, 0);
     b.dev_volume_.assign(n, 0);
+    b.iso_.assign(n, 0);
+    b.row_plain_.assign(n, 0);
+    b.coef_p_.assign(n, 0);
+    b.coef_m_.assign(n, 0);
     b.strain_energy_.assign(n, 0);
     b.released_.assign(n, 0);
     b.changed_.assign(n, 0);
@@ -76,12 +80,29 @@ void PdSolver::refresh_bond_data(Body& b, bool all) {
     released[a] = 0;
     if (b.model_ == Model::osb) dilatation_tensor(b, a);
   }
+  if (b.model_ == Model::osb && all) plain_rows(b);
+}
+
+// A row takes the plain force loop where its particle and every neighbour are iso
+// (a neighbour's tensors change when its bonds break: all rows again, before the force sweep).
+void PdSolver::plain_rows(Body& b) {
+  const std::size_t n = b.set_.size();
+  const auto& fam = b.family_;
+  const std::uint8_t* iso = b.iso_.data();
+  std::uint8_t* row_plain = b.row_plain_.data();
+#pragma omp parallel for schedule(static)
+  for (std::size_t a = 0; a < n; ++a) {
+    std::uint8_t r = iso[a];
+    for (std::uint32_t k = fam.offset[a]; k < fam.offset[a + 1]; ++k) r &= iso[fam.neighbor[k]];
+    row_plain[a] = r;
+  }
 }
 
 void PdSolver::compute_forces(Body& b) {
   new_breaks_ = 0;
   if (b.model_ == Model::osb) {
     break_and_dilate_osb(b);
+    if (new_breaks_) plain_rows(b);
     force_osb(b);
   } else {
     force_bb(b);
