@@ -97,6 +97,7 @@ class MpsModule : public Module {
     out["mps.ppe_last_iterations"] = t.last_iterations;
     out["mps.ppe_last_residual"] = t.last_residual;
     out["mps.ppe_unknowns"] = double(t.last_unknowns);
+    out["mps.ppe_last_nonzeros"] = double(t.last_nonzeros);
     out["mps.removed_particles"] = double(t.removed);
     out["mps.collisions"] = double(t.collisions);
     out["mps.list_builds"] = double(t.list_builds);

@@ -137,16 +137,112 @@ void MpsSolver::ensure_lists(PhaseTimers& timers) {
   ++tot_.list_builds;
 }
 
-bool MpsSolver::has_fluid_within(std::size_t k, double r) const {
-  const std::uint32_t i = rows_[k];
-  const double r2 = r * r;
-  for (std::uint32_t e = wide_.start[k]; e < wide_.start[k + 1]; ++e) {
-    const std::uint32_t j = wide_.index[e];
-    if (j >= c_.n_fluid) return false;  // rows are sorted: the fluid comes first
-    const double dx = c_.x[j] - c_.x[i], dy = c_.y[j] - c_.y[i], dz = c_.z[j] - c_.z[i];
-    if (dx * dx + dy * dy + dz * dz < r2) return true;
+// One pass over the wide lists at r* (each pair's distance computed once) that gives
+// - the short lists (2.01 r0) of every row, in the wide lists' order;
+// - PND, asymmetry |F| and div u* over the short support (the sums of operators.cpp, in the
+//   same order with the same expressions; they agree with them to rounding);
+// - for wall rows, whether a fluid particle lies within the Laplacian support (wet_);
+// - the PPE row of every row k: the diagonal (all fluid and wall neighbours within 4.1 r0,
+//   plus the compressibility shift) and the off-diagonal candidates, stored in place in the
+//   matrix arrays at the wide row's offset with the neighbour's cloud index; finish_ppe()
+//   maps them to unknowns once the free surface is known (no second distance pass).
+// Written as a scalar loop on purpose: a branch-free `omp simd` version (AVX-512 gathers) took
+// 25 % more time on the development machine (docs/performance.md, "MPS fluid").
+void MpsSolver::short_range_pass(double dt) {
+  const std::size_t nf = c_.n_fluid, nr = rows_.size();
+  const double rp = kp_.re, rp2 = rp * rp, rl = kl_.re, rl2 = rl * rl;
+  const double fscale = kDim / kp_.n0;
+  const double coef = 2.0 * kDim / (kl_.n0 * kl_.lambda);
+  const double shift = prm_.density * prm_.compressibility / (dt * dt);
+  const bool wall_wall = prm_.wall_wall_coupling;
+  const std::size_t cap = wide_.index.size();
+  narrow_tmp_.resize(cap);
+  a_.col.resize(cap);
+  a_.val.resize(cap);
+  ppe_end_.resize(nr), ppe_diag_.resize(nr), wet_.resize(nr);
+  pnd_.resize(nr), fmag_.resize(nr), div_.resize(nr), dirichlet_.resize(nr);
+  narrow_.start.resize(nr + 1);
+  narrow_.start[0] = 0;
+  const double *X = c_.x.data(), *Y = c_.y.data(), *Z = c_.z.data();
+  const double *U = c_.u.data(), *V = c_.v.data(), *W = c_.w.data();
+  const std::uint8_t* kind = c_.kind.data();
+  const std::uint32_t* idx = wide_.index.data();
+  std::uint32_t* ncol = narrow_tmp_.data();
+  std::uint32_t* acol = a_.col.data();
+  float* aval = a_.val.data();
+#pragma omp parallel for schedule(dynamic, 64)
+  for (std::int64_t k = 0; k < std::int64_t(nr); ++k) {
+    const std::uint32_t i = rows_[k];
+    const double xi = X[i], yi = Y[i], zi = Z[i], ui = U[i], vi = V[i], wi = W[i];
+    const bool i_fluid = kind[i] == kFluid;
+    std::uint32_t nn = wide_.start[k], ne = wide_.start[k];
+    double sn = 0, fx = 0, fy = 0, fz = 0, sd = 0, d = shift;
+    bool wet = false;
+    for (std::uint32_t e = wide_.start[k]; e < wide_.start[k + 1]; ++e) {
+      const std::uint32_t j = idx[e];
+      const double dx = X[j] - xi, dy = Y[j] - yi, dz = Z[j] - zi;
+      const double r2 = dx * dx + dy * dy + dz * dz;
+      if (r2 >= rl2) continue;
+      const double r = std::sqrt(r2);
+      if (r2 < rp2) {
+        ncol[nn++] = j;
+        if (r2 != 0.0) {  // coincident points carry no direction
+          const double w = rp / (0.85 * r + 0.15 * rp) - 1.0;
+          sn += w;
+          const double s = w / r;
+          fx += dx * s, fy += dy * s, fz += dz * s;
+          sd += ((U[j] - ui) * dx + (V[j] - vi) * dy + (W[j] - wi) * dz) * w / (r * r);
+        }
+      }
+      wet = wet || j < nf;
+      const std::uint8_t kj = kind[j];
+      if (kj == kDummy) continue;
+      // Wall-wall pairs may be left out (docs/mps.md, "Walls").
+      if (!wall_wall && !i_fluid && kj != kFluid) continue;
+      const double aij = coef * (rl / (0.85 * r + 0.15 * rl) - 1.0);
+      d += aij;
+      acol[ne] = j;
+      aval[ne] = float(-aij);
+      ++ne;
+    }
+    pnd_[k] = sn;
+    fmag_[k] = fscale * std::sqrt(fx * fx + fy * fy + fz * fz);
+    div_[k] = fscale * sd;
+    wet_[k] = wet;
+    ppe_end_[k] = ne;
+    ppe_diag_[k] = d;
+    narrow_.start[k + 1] = nn - wide_.start[k];
   }
-  return false;
+  for (std::size_t k = 0; k < nr; ++k) narrow_.start[k + 1] += narrow_.start[k];
+  narrow_.index.resize(narrow_.start[nr]);
+#pragma omp parallel for schedule(static)
+  for (std::int64_t k = 0; k < std::int64_t(nr); ++k)
+    std::copy(ncol + wide_.start[k], ncol + wide_.start[k] + (narrow_.start[k + 1] - narrow_.start[k]),
+              narrow_.index.begin() + narrow_.start[k]);
+}
+
+// The PPE matrix from the candidates of short_range_pass: row u is row k = row_of_unknown_[u]
+// of the wide lists, compacted in place (neighbours without an unknown dropped, the cloud
+// index replaced by the unknown). Rows keep the wide lists' capacity (rows with gaps).
+void MpsSolver::finish_ppe() {
+  const std::size_t n = row_of_unknown_.size();
+  a_.n = n;
+  a_.start.resize(n), a_.end.resize(n), a_.diag.resize(n);
+  std::uint32_t* acol = a_.col.data();
+  float* aval = a_.val.data();
+  const std::int32_t* uop = unknown_of_point_.data();
+#pragma omp parallel for schedule(static)
+  for (std::int64_t u = 0; u < std::int64_t(n); ++u) {
+    const std::uint32_t k = row_of_unknown_[u];
+    std::uint32_t out = wide_.start[k];
+    for (std::uint32_t e = wide_.start[k]; e < ppe_end_[k]; ++e) {
+      const std::int32_t col = uop[acol[e]];
+      if (col >= 0) acol[out] = std::uint32_t(col), aval[out] = aval[e], ++out;
+    }
+    a_.start[u] = wide_.start[k];
+    a_.end[u] = out;
+    a_.diag[u] = ppe_diag_[k];
+  }
 }
 
 void MpsSolver::step(double dt, PhaseTimers& timers) {
@@ -184,16 +280,12 @@ void MpsSolver::step(double dt, PhaseTimers& timers) {
   const std::size_t nr = rows_.size();
   {
     auto s = timers.scope("mps.pnd_surface");
-    filter_list(c_, rows_.data(), wide_, kp_.re, narrow_);
-    pnd_.resize(nr), fmag_.resize(nr), div_.resize(nr), dirichlet_.resize(nr);
-    number_density(c_, rows_.data(), narrow_, kp_.re, pnd_.data());
-    asymmetry(c_, rows_.data(), narrow_, kp_, fmag_.data(), nf);
-    divergence(c_, rows_.data(), narrow_, kp_, c_.u.data(), c_.v.data(), c_.w.data(), div_.data());
+    short_range_pass(dt);
 #pragma omp parallel for schedule(static)
     for (std::int64_t k = 0; k < std::int64_t(nr); ++k) {
       bool surf = pnd_[k] < prm_.beta * kp_.n0;
       if (std::size_t(k) < nf) surf = surf || fmag_[k] > prm_.alpha * kp_.f0;
-      else surf = surf || !has_fluid_within(k, r_lap);  // a dry wall particle: p = 0, no unknown
+      else surf = surf || !wet_[k];  // a dry wall particle: p = 0, no unknown
       dirichlet_[k] = surf;
     }
   }
@@ -219,14 +311,7 @@ void MpsSolver::step(double dt, PhaseTimers& timers) {
       rhs_[u] = -b;
       sol_[u] = i < nf ? fp[i] : wpp[i - nf];  // warm start from the last pressure
     }
-    PpeInputs in;
-    in.lap = &kl_;
-    in.rows = rows_.data();
-    in.list = &wide_;
-    in.unknown_of_point = unknown_of_point_.data();
-    in.diagonal_shift = rho * prm_.compressibility / (dt * dt);
-    in.wall_wall = prm_.wall_wall_coupling;
-    assemble_ppe(c_, in, row_of_unknown_, a_);
+    finish_ppe();
   }
   SolveStats st;
   {
@@ -237,6 +322,7 @@ void MpsSolver::step(double dt, PhaseTimers& timers) {
   tot_.last_iterations = st.iterations;
   tot_.last_residual = st.residual;
   tot_.last_unknowns = std::int64_t(row_of_unknown_.size());
+  tot_.last_nonzeros = std::int64_t(a_.nonzeros());
   tot_.ppe_residual_max = std::max(tot_.ppe_residual_max, st.residual);
   if (!st.converged || !std::isfinite(st.residual)) {
     ++tot_.ppe_nonconverged;

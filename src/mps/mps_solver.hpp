@@ -59,6 +59,7 @@ struct MpsTotals {
   int last_iterations = 0;
   double last_residual = 0;
   std::int64_t last_unknowns = 0;
+  std::int64_t last_nonzeros = 0;  // off-diagonal entries + diagonal of the last PPE matrix
 };
 
 /// Support of the wall-pressure extrapolation, in dp: every wall or dummy particle within
@@ -101,7 +102,8 @@ class MpsSolver {
  private:
   void gather();
   void ensure_lists(PhaseTimers& timers);
-  bool has_fluid_within(std::size_t row, double r) const;
+  void short_range_pass(double dt);
+  void finish_ppe();
   void scatter_pressure(const std::vector<double>& x);
   void remove_escaped();
   void collide(double dt);
@@ -123,7 +125,9 @@ class MpsSolver {
   NeighborList wide_, narrow_, ext_list_;
   std::vector<double> lx_, ly_, lz_, pnd_, fmag_, div_, rhs_, sol_, gx_, gy_, gz_, us_, vs_, ws_;
   std::vector<std::int32_t> unknown_of_point_, src_;
-  std::vector<std::uint8_t> dirichlet_;
+  std::vector<std::uint8_t> dirichlet_, wet_;
+  std::vector<std::uint32_t> narrow_tmp_, ppe_end_;  // per row of wide_: narrow and PPE candidates
+  std::vector<double> ppe_diag_;
   PpeMatrix a_;
   std::vector<double> xref_, yref_, zref_;  // positions the lists were built at
   bool lists_valid_ = false;
