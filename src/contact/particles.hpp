@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/reduce.hpp"
 #include "core/vec3.hpp"
 
 namespace mpspd::contact {
@@ -29,24 +30,5 @@ struct ForceView {
   double *fx = nullptr, *fy = nullptr, *fz = nullptr;
   void add(std::size_t i, const Vec3& f) const { fx[i] += f.x, fy[i] += f.y, fz[i] += f.z; }
 };
-
-/// Sum of f(i), i in [0, n), in fixed chunks summed in order: the same bits for any thread count.
-template <class F>
-Vec3 ordered_sum(std::size_t n, std::vector<Vec3>& scratch, F&& f) {
-  constexpr std::size_t chunk = 2048;
-  const std::size_t chunks = (n + chunk - 1) / chunk;
-  if (scratch.size() < chunks) scratch.resize(chunks);
-  Vec3* part = scratch.data();
-#pragma omp parallel for schedule(static) if (chunks > 1)
-  for (std::size_t c = 0; c < chunks; ++c) {
-    Vec3 s;
-    const std::size_t e = (c + 1) * chunk < n ? (c + 1) * chunk : n;
-    for (std::size_t i = c * chunk; i < e; ++i) s += f(i);
-    part[c] = s;
-  }
-  Vec3 total;
-  for (std::size_t c = 0; c < chunks; ++c) total += part[c];
-  return total;
-}
 
 }  // namespace mpspd::contact

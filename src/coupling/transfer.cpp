@@ -60,7 +60,7 @@ void distribute(const InterfaceMap& m, const double* const* src, double* const* 
 
 Vec3 pressure_forces(std::size_t n, const double* p, const std::int32_t* type, const double* const nrm[3], double dS,
                      double* const f[3], std::vector<Vec3>& scratch) {
-  return contact::ordered_sum(n, scratch, [&](std::size_t i) {
+  return ordered_sum(n, scratch, [&](std::size_t i) {
     const double s = type[i] == 1 ? -p[i] * dS : 0.0;
     const Vec3 fi{s * nrm[0][i], s * nrm[1][i], s * nrm[2][i]};
     f[0][i] = fi.x, f[1][i] = fi.y, f[2][i] = fi.z;

@@ -6,7 +6,7 @@
 
 #include "core/error.hpp"
 #include "pd/lattice_sums.hpp"
-#include "pd/reduce.hpp"
+#include "core/reduce.hpp"
 
 namespace mpspd::pd {
 
@@ -203,7 +203,7 @@ void PdSolver::external_and_acceleration(Body& b) {
     box.hi = box.hi + shift + Vec3{radius, radius, radius};
     const geometry::Shape& shape = *rc.shape;
     const double k = rc.stiffness;
-    rc.force = ordered_sum_vec(n, scratch_vec_, [&](std::size_t i) {
+    rc.force = ordered_sum(n, scratch_vec_, [&](std::size_t i) {
       const Vec3 p = s.position(i);
       if (!box.contains(p)) return Vec3{};
       const Vec3 q = p - shift;
