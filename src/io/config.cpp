@@ -70,7 +70,20 @@ std::optional<ConfigNode> ConfigNode::find(const std::string& key) const {
 
 ConfigNode ConfigNode::child_value(const std::string& key) const {
   auto c = find(key);
-  if (!c) fail_key(key, "required key is missing");
+  if (!c) {
+    // A missing key is often a misspelt one: point at the nearest key that is there.
+    std::string hint;
+    std::size_t best = std::max<std::size_t>(2, key.size() / 3) + 1;
+    if (node_.IsMap())
+      for (const auto& kv : node_) {
+        const std::string k = kv.first.as<std::string>();
+        if (std::size_t d = edit_distance(k, key); d > 0 && d < best) {
+          best = d;
+          hint = " (found '" + k + "' at " + file_->location(kv.first, join(path_, k)) + ": misspelt?)";
+        }
+      }
+    fail_key(key, "required key is missing" + hint);
+  }
   return *c;
 }
 

@@ -53,6 +53,14 @@ expect bad-option 1 "" -- run "$tmp/ok.yaml" --no-such-option
 expect help 0 "Exit status" -- --help
 expect version 0 "mpspd " -- --version
 
+# In a module's section: a misspelt required key, a misspelt optional key, a non-positive spacing.
+src=$2
+sed 's/^  spacing: /  spacng: /' "$src/cases/hydrostatic_tank.yaml" >"$tmp/fluid_required.yaml"
+expect module-required 1 "key 'fluid.spacing': required key is missing (found 'spacng' at" -- check "$tmp/fluid_required.yaml"
+sed 's/^  density: /  densty: /' "$src/cases/hydrostatic_tank.yaml" >"$tmp/fluid_optional.yaml"
+expect module-misspelt 1 "key 'fluid.densty': unknown key (did you mean 'density'?)" -- check "$tmp/fluid_optional.yaml"
+expect module-spacing 1 "key 'fluid.spacing': must be positive" -- check "$src/cases/hydrostatic_tank.yaml" --set fluid.spacing=-0.01
+
 if [ "$fails" -ne 0 ]; then
   echo "$fails checks failed"
   exit 1
