@@ -236,6 +236,19 @@ void PdSolver::external_and_acceleration(Body& b) {
 // Velocity Verlet with viscous damping -c v treated semi-implicitly:
 //   v+ = v + dt/2 (a - c v),  x += dt v+,  forces,  v = (v+ + dt/2 a) / (1 + c dt/2).
 // The work of the external forces is the trapezoid sum of F . dx over the step.
+namespace {
+// Sum of v^2 over the velocity components not held by a boundary condition: the
+// damping force does work only on those (the damping energy of a half step).
+double free_speed_squared(std::size_t n, double* const Vv[3], const std::int32_t* bc, std::vector<double>& scratch) {
+  return ordered_sum(n, scratch, [&](std::size_t i) {
+    double v2 = 0;
+    for (int c = 0; c < 3; ++c)
+      if (!(bc[i] & (1 << c))) v2 += Vv[c][i] * Vv[c][i];
+    return v2;
+  });
+}
+}  // namespace
+
 void PdSolver::kick_drift(Body& b, double dt) {
   const std::size_t n = b.set_.owned();
   auto& s = b.set_;
@@ -265,13 +278,7 @@ void PdSolver::kick_drift(Body& b, double dt) {
     }
     return w;
   });
-  if (cd > 0)
-    damp = ordered_sum(n, scratch_, [&](std::size_t i) {
-      double v2 = 0;
-      for (int c = 0; c < 3; ++c)
-        if (!(bc[i] & (1 << c))) v2 += Vv[c][i] * Vv[c][i];
-      return v2;
-    });
+  if (cd > 0) damp = free_speed_squared(n, Vv, bc, scratch_);
   b.energy_.external_work += 0.5 * dt * work;
   b.energy_.damping += 0.5 * dt * cd * mass * damp;
 }
@@ -294,13 +301,7 @@ void PdSolver::kick(Body& b, double dt) {
     }
     return w;
   });
-  if (cd > 0)
-    damp = ordered_sum(n, scratch_, [&](std::size_t i) {
-      double v2 = 0;
-      for (int c = 0; c < 3; ++c)
-        if (!(bc[i] & (1 << c))) v2 += Vv[c][i] * Vv[c][i];
-      return v2;
-    });
+  if (cd > 0) damp = free_speed_squared(n, Vv, bc, scratch_);
   b.energy_.external_work += 0.5 * dt * work;
   b.energy_.damping += 0.5 * dt * cd * mass * damp;
 }
