@@ -293,6 +293,9 @@ RunStatus Simulation::run() {
   open_outputs(restarting);
   const auto& out = settings_.output;
   next_sample_ = restarting ? next_after(time_, out.probe_interval) : 0.0;
+  // A restart with a shorter `output.interval` (e.g. dense frames just before a blow-up) starts
+  // that schedule at once instead of after the frame the checkpoint had planned.
+  if (restarting) next_frame_ = std::min(next_frame_, next_after(time_, out.interval));
   next_checkpoint_ = out.checkpoint_interval > 0 ? next_after(time_, out.checkpoint_interval) : 0.0;
   const std::string checkpoint_path = (fs::path(dir) / "checkpoint.chk").string();
 
@@ -301,6 +304,7 @@ RunStatus Simulation::run() {
   install_stop_handlers();
   try {
     check_health(true);
+    for (auto& m : modules_) m->check_stability(time_);  // arms the energy guards
     if (!restarting) {
       sample();
       next_sample_ = out.probe_interval;
@@ -338,6 +342,7 @@ RunStatus Simulation::run() {
       {
         auto scope = timers_.scope("health");
         check_health(frame_due);
+        for (auto& m : modules_) m->check_stability(time_);
       }
       if (time_ >= next_sample_ - eps) {
         sample();

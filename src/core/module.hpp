@@ -50,6 +50,11 @@ class Module {
   /// Advances the module's bodies from `time` to `time + dt`. Throws RunError on failure.
   virtual void advance(double time, double dt, PhaseTimers& timers) = 0;
 
+  /// Called after every step (and once before the first): throws RunError when the module's
+  /// state shows the run went unstable in a way the driver's own checks (non-finite values,
+  /// particles leaving the domain) cannot see, e.g. a fluid gaining energy it cannot have.
+  virtual void check_stability(double time) {}
+
   /// Energy terms (J) at the current state, e.g. "fluid_kinetic". Written to energy.csv.
   virtual void energies(std::map<std::string, double>& out) const {}
 

@@ -1,6 +1,7 @@
 #include "coupling/fsi_module.hpp"
 
 #include <cmath>
+#include <limits>
 #include <fmt/format.h>
 
 #include "contact/fragments.hpp"
@@ -174,6 +175,11 @@ class FsiModule : public Module {
           if (types_changed) fluid_->initialize();  // dummy pressure sources follow the new wall particles
         });
     fluid_force_total_ = last_fluid_force_;
+  }
+
+  void check_stability(double time) override {
+    if (structure_cap_ < 0) structure_cap_ = structure_available_energy();
+    fluid_->check_energy(time, structure_cap_);
   }
 
   void energies(std::map<std::string, double>& out) const override {
@@ -600,6 +606,26 @@ class FsiModule : public Module {
   CouplingSettings settings_;
   std::unique_ptr<mps::MpsSolver> fluid_;
   pd::PdSolver pd_;
+  double structure_cap_ = -1;  // the structures' available energy when the fluid's guard was armed
+
+  // What the structures could at most give the fluid: their kinetic, strain and contact-spring
+  // energy and their potential energy above the domain's lowest point along gravity.
+  double structure_available_energy() const {
+    const pd::EnergyTotals e = pd_.energies();
+    const Vec3 g = fluid_->params().gravity;
+    const Aabb& d = fluid_->params().domain;
+    double phi_min = std::numeric_limits<double>::infinity();
+    for (int c = 0; c < 8; ++c)
+      phi_min = std::min(phi_min, -dot(g, Vec3{(c & 1) ? d.hi.x : d.lo.x, (c & 2) ? d.hi.y : d.lo.y,
+                                              (c & 4) ? d.hi.z : d.lo.z}));
+    double potential = 0;
+    for (const auto& b : pd_.bodies()) {
+      const ParticleSet& s = b.particles();
+      const double m = b.material().density * b.volume();
+      for (std::size_t i = 0; i < s.owned(); ++i) potential += m * (-dot(g, s.position(i)) - phi_min);
+    }
+    return e.kinetic + e.strain + e.contact_spring + potential;
+  }
   std::vector<Link> links_;
   MapBuilder builder_;
   double cfl_ = 0.5, dt_fluid_ = 0, pd_step_ = 0;

@@ -30,6 +30,8 @@ MpsParams read_mps_params(const ConfigNode& f, const GlobalSettings& g) {
   p.skin = f.get<double>("neighbour_skin", 0.7);
   if (p.skin < 0) f.fail_key("neighbour_skin", "must not be negative");
   p.remove_escaped = f.choice("escape", {"remove", "stop"}, "remove") == "remove";
+  p.energy_guard = f.get<double>("energy_guard", 1.0);
+  if (p.energy_guard < 0) f.fail_key("energy_guard", "must not be negative (0 switches the check off)");
   if (auto ppe = f.find("ppe")) {
     p.gamma = ppe->get<double>("gamma", 0.01);
     if (p.gamma < 0 || p.gamma > 1) ppe->fail_key("gamma", "must lie in [0, 1]");
@@ -87,6 +89,7 @@ class MpsModule : public Module {
   void initialize(double) override { s_->initialize(); }
   double stable_dt() const override { return s_->stable_dt(cfl_); }
   void advance(double, double dt, PhaseTimers& timers) override { s_->step(dt, timers); }
+  void check_stability(double time) override { s_->check_energy(time); }
   void energies(std::map<std::string, double>& out) const override {
     out["fluid_kinetic"] = s_->kinetic_energy();
     out["fluid_potential"] = s_->potential_energy();

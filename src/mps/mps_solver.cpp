@@ -831,3 +831,36 @@ double MpsSolver::potential_energy() const {
 }
 
 }  // namespace mpspd::mps
+
+namespace mpspd::mps {
+
+double MpsSolver::available_energy() const {
+  // The lowest potential any fluid particle can reach: the domain's lowest corner along gravity
+  // (the tank floor lies inside the domain, so this bound is a little generous, never too tight).
+  double phi_min = std::numeric_limits<double>::infinity();
+  const Aabb& d = prm_.domain;
+  for (int c = 0; c < 8; ++c) {
+    const Vec3 corner{(c & 1) ? d.hi.x : d.lo.x, (c & 2) ? d.hi.y : d.lo.y, (c & 4) ? d.hi.z : d.lo.z};
+    phi_min = std::min(phi_min, -dot(prm_.gravity, corner));
+  }
+  return kinetic_energy() + potential_energy() - particle_mass() * double(fluid_.size()) * phi_min;
+}
+
+void MpsSolver::check_energy(double time, double supplied) {
+  if (prm_.energy_guard <= 0) return;
+  if (energy_cap_ < 0) {
+    energy_cap_ = available_energy();
+    return;
+  }
+  const double ke = kinetic_energy();
+  const double cap = prm_.energy_guard * (energy_cap_ + std::max(supplied, 0.0));
+  if (ke > cap)
+    throw RunError(fmt::format(
+        "MPS: the run went unstable at t = {:.6g} s: the fluid's kinetic energy {:.6g} J exceeds the {:.6g} J it "
+        "could at most have (energy_guard {:g} x (its kinetic and potential energy above the domain's floor when "
+        "the run started, {:.6g} J, plus {:.6g} J other bodies could have given it)); a smaller time step or a "
+        "finer structure step usually helps; `fluid.energy_guard: 0` switches the check off",
+        time, ke, cap, prm_.energy_guard, energy_cap_, std::max(supplied, 0.0)));
+}
+
+}  // namespace mpspd::mps

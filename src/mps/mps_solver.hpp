@@ -46,6 +46,7 @@ struct MpsParams {
   Vec3 gravity{0, 0, -9.81};
   Aabb domain;                    // fluid particles leaving it are removed or stop the run
   bool remove_escaped = true;     // false: RunError
+  double energy_guard = 1.0;      // stop when the kinetic energy exceeds this x the energy available (0: off)
   int sort_interval = 20;         // steps between reorderings of the fluid by cell
   double skin = 0.7;              // Verlet skin of the neighbour lists (in dp; docs/performance.md)
 };
@@ -100,6 +101,13 @@ class MpsSolver {
   double stable_dt(double cfl) const;
   double kinetic_energy() const;
   double potential_energy() const;  // relative to z = 0 along gravity
+  /// The most kinetic energy the fluid can have from now on without work done on it: its kinetic
+  /// energy plus its potential energy above the domain's lowest point along gravity.
+  double available_energy() const;
+  /// Stops the run (RunError) when the fluid's kinetic energy exceeds `energy_guard` times the
+  /// energy available to it when the guard was armed (the first call after construction or a
+  /// restart) plus `supplied`, what other bodies could have given it (a coupled structure's energy).
+  void check_energy(double time, double supplied = 0);
   double particle_mass() const { return prm_.density * prm_.dp * prm_.dp * prm_.dp; }
 
  private:
@@ -123,6 +131,7 @@ class MpsSolver {
   std::unique_ptr<PressureSolver> solver_;
   Aabb box_;
   MpsTotals tot_;
+  double energy_cap_ = -1;  // available energy when the guard was armed; < 0: not armed
 
   // Step buffers (grow to a high-water mark).
   Cloud c_;

@@ -228,3 +228,60 @@ fluid:
     }
   }
 }
+
+// The energy guard: a fluid's kinetic energy can never exceed its kinetic and potential
+// energy above the lowest point it can reach (no work is done on it in a closed tank).
+TEST(MpsStep, AvailableEnergyIsKineticPlusPotentialAboveTheDomainFloor) {
+  const char* text = R"(
+fluid:
+  spacing: 0.02
+  regions: [{box: {min: [0, 0, 0], max: [0.1, 0.1, 0.1]}}]
+)";
+  auto file = CaseFile::from_string(text);
+  auto s = build_mps_solver(file->root().child("fluid"), settings({{-1, -1, -0.5}, {1, 1, 1}}));
+  s->initialize();
+  ParticleSet& f = s->fluid();
+  double* w = f.real(f.find_real("velocity"), 2);
+  double expect = 0;
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    w[i] = 0.5;
+    expect += s->particle_mass() * (9.81 * (f.z()[i] + 0.5) + 0.5 * 0.25);
+  }
+  EXPECT_NEAR(s->available_energy(), expect, 1e-12 * expect);
+}
+
+TEST(MpsStep, EnergyGuardLetsAFallProceedAndStopsEnergyFromNowhere) {
+  const char* text = R"(
+fluid:
+  spacing: 0.02
+  regions: [{box: {min: [0, 0, 0], max: [0.1, 0.1, 0.1]}}]
+  viscosity: 0
+  energy_guard: GUARD
+)";
+  for (const std::string guard : {"1.0", "0"}) {
+    std::string t = text;
+    t.replace(t.find("GUARD"), 5, guard);
+    auto file = CaseFile::from_string(t);
+    auto s = build_mps_solver(file->root().child("fluid"), settings({{-1, -1, -1}, {1, 1, 1}}));
+    s->initialize();
+    PhaseTimers timers;
+    s->check_energy(0);  // arms the guard: 1 kg at rest about 1 m above the domain's floor (10.3 J)
+    // Free fall turns potential into kinetic energy: never beyond what was available.
+    for (int k = 0; k < 100; ++k) {
+      s->step(2e-3, timers);
+      EXPECT_NO_THROW(s->check_energy(2e-3 * (k + 1)));
+    }
+    EXPECT_GT(s->kinetic_energy(), 0.01);
+    // 20 m/s upward is 200 J, far more than the 10.3 J the block had: a blown-up run.
+    ParticleSet& f = s->fluid();
+    double* w = f.real(f.find_real("velocity"), 2);
+    for (std::size_t i = 0; i < f.size(); ++i) w[i] = 20;
+    if (guard == "0") {
+      EXPECT_NO_THROW(s->check_energy(0.3));
+    } else {
+      EXPECT_THROW(s->check_energy(0.3), RunError);
+      // What a coupled structure could have given the fluid raises the bound.
+      EXPECT_NO_THROW(s->check_energy(0.3, 300.0));
+    }
+  }
+}
