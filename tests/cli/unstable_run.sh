@@ -28,13 +28,16 @@ if [ "$rc" -eq 0 ] || ! grep -qF "the run went unstable" <<<"$out" || [ ! -s "$t
 else
   echo "ok   large step stops: $(grep -o 'went unstable at t = [0-9.]* s' <<<"$out")"
 fi
-# The last good state restarts (a smaller step continues from it).
-out=$("$mpspd" run "$tmp/blow.yaml" -o "$tmp/big" -j 1 --quiet --set time.dt=0.001 --restart "$tmp/big/last_good.chk" 2>&1)
+# The last good state (t = 0.05 s) restarts: a smaller step continues from it, and a shorter
+# frame interval takes effect at once (a frame at 0.06 s, not only from the planned 0.1 s on).
+out=$("$mpspd" run "$tmp/blow.yaml" -o "$tmp/big" -j 1 --quiet --set time.dt=0.001 --set output.interval=0.01 \
+  --restart "$tmp/big/last_good.chk" 2>&1)
 rc=$?
-if [ "$rc" -ne 0 ]; then
-  echo "FAIL restart from last_good.chk with dt 0.001: exit $rc"; echo "$out" | sed 's/^/    /'; fails=$((fails + 1))
+if [ "$rc" -ne 0 ] || ! grep -q 'timestep="0.06' "$tmp/big/fluid.pvd"; then
+  echo "FAIL restart from last_good.chk with dt 0.001: exit $rc, frames:"; grep -o 'timestep="[^"]*"' "$tmp/big/fluid.pvd" | tr '\n' ' '
+  echo "$out" | sed 's/^/    /'; fails=$((fails + 1))
 else
-  echo "ok   restart from the last good state with a smaller step completes"
+  echo "ok   restart from the last good state with a smaller step completes, frames every 0.01 s at once"
 fi
 out=$("$mpspd" run "$tmp/blow.yaml" -o "$tmp/small" -j 1 --quiet --set time.dt=0.001 2>&1)
 rc=$?
