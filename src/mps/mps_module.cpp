@@ -115,6 +115,9 @@ class MpsModule : public Module {
   void load_state(std::istream& in) override {
     MpsTotals& t = s_->totals();
     in.read(reinterpret_cast<char*>(&t), sizeof t);
+    // The totals are stored as one raw record: a record of another size was written by another build.
+    if (in.gcount() != std::streamsize(sizeof t) || in.peek() != std::char_traits<char>::eof())
+      throw InputError("checkpoint: the MPS module's state has the wrong size (written by another mpspd build?)");
   }
 
  private:
