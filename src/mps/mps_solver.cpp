@@ -277,10 +277,14 @@ void MpsSolver::build_short_view() {
   }
   for (std::size_t k = 0; k < nr; ++k) sr_.start[k + 1] += sr_.start[k];
   sr_.index.resize(sr_.start[nr]);
+  sr_split_.resize(nr);
 #pragma omp parallel for schedule(static)
-  for (std::int64_t k = 0; k < std::int64_t(nr); ++k)
+  for (std::int64_t k = 0; k < std::int64_t(nr); ++k) {
     std::copy(sr_tmp_.begin() + wide_.start[k], sr_tmp_.begin() + wide_.start[k] + (sr_.start[k + 1] - sr_.start[k]),
               sr_.index.begin() + sr_.start[k]);
+    const auto b = sr_.index.begin() + sr_.start[k], e = sr_.index.begin() + sr_.start[k + 1];
+    sr_split_[k] = std::uint32_t(std::upper_bound(b, e, rows_[k]) - sr_.index.begin());
+  }
 }
 
 // Wall-wall parts of the lists of the wall particles (type kWall), sorted, as wall indices (the
@@ -375,7 +379,8 @@ void MpsSolver::update_wall_rows(double radius, bool walls_moved) {
 // - the PPE row of every row k: the diagonal (all fluid and wall neighbours within 4.1 r0,
 //   plus the compressibility shift) and the off-diagonal candidates, stored in place in the
 //   matrix arrays at the row's offset in sr_ with the neighbour's cloud index; finish_ppe()
-//   maps them to unknowns once the free surface is known (no second distance pass).
+//   maps them to unknowns once the free surface is known (no second distance pass), and
+//   the slot of the row's upper part (candidates above the row's point) in the upper form.
 // Per row: a branch-free scalar pass keeps the PPE pairs within 4.1 r0 (no dummies, wall-wall
 // pairs only if coupled) and, apart, all pairs within 2.01 r0; the PPE weights of the kept pairs
 // are computed in SIMD over contiguous arrays (no gathers) and written in place; the short support
@@ -393,7 +398,7 @@ void MpsSolver::short_range_pass(double dt) {
   narrow_tmp_.resize(cap);
   a_.col.resize(cap);
   a_.val.resize(cap);
-  ppe_end_.resize(nr), ppe_diag_.resize(nr), wet_.resize(nr);
+  ppe_end_.resize(nr), ppe_upper_.resize(nr), upper_off_.resize(nr + 1), ppe_diag_.resize(nr), wet_.resize(nr);
   pnd_.resize(nr), fmag_.resize(nr), div_.resize(nr), dirichlet_.resize(nr);
   narrow_.start.resize(nr + 1);
   narrow_.start[0] = 0;
@@ -419,7 +424,7 @@ void MpsSolver::short_range_pass(double dt) {
       const double xi = X[i], yi = Y[i], zi = Z[i], ui = U[i], vi = V[i], wi = W[i];
       const bool i_fluid = kind[i] == kFluid;
       std::uint32_t t = 0, tn = 0;
-      for (std::uint32_t q = b; q < e; ++q) {
+      auto filter = [&](std::uint32_t q) {
         const std::uint32_t j = idx[q];
         const double dx = X[j] - xi, dy = Y[j] - yi, dz = Z[j] - zi;
         const double r2 = dx * dx + dy * dy + dz * dz;
@@ -431,7 +436,13 @@ void MpsSolver::short_range_pass(double dt) {
         J[t] = j, R2[t] = r2;
         N[tn] = j;
         t += std::uint32_t((r2 < rl2) & in_ppe), tn += std::uint32_t(r2 < rp2);
-      }
+      };
+      // Rows are sorted: the view's entries below the row's point come first (sr_split_), and
+      // the PPE candidates kept from them are the row's lower part.
+      const std::uint32_t split = sr_split_[k];
+      for (std::uint32_t q = b; q < split; ++q) filter(q);
+      const std::uint32_t nl = t;
+      for (std::uint32_t q = split; q < e; ++q) filter(q);
       const bool wet = t > 0 && J[0] < nf;  // rows are sorted: fluid neighbours first
       // The short support: gathered into contiguous arrays, then summed in SIMD (a square root
       // and three divisions a pair; scalar, they bounded this part).
@@ -464,6 +475,8 @@ void MpsSolver::short_range_pass(double dt) {
         d += aij;
       }
       const std::uint32_t ne = b + t;
+      ppe_upper_[k] = b + nl;
+      upper_off_[k + 1] = t - nl;
       pnd_[k] = sn;
       fmag_[k] = fscale * std::sqrt(fx * fx + fy * fy + fz * fz);
       div_[k] = fscale * sd;
@@ -473,7 +486,8 @@ void MpsSolver::short_range_pass(double dt) {
       narrow_.start[k + 1] = tn;
     }
   }
-  for (std::size_t k = 0; k < nr; ++k) narrow_.start[k + 1] += narrow_.start[k];
+  upper_off_[0] = 0;
+  for (std::size_t k = 0; k < nr; ++k) narrow_.start[k + 1] += narrow_.start[k], upper_off_[k + 1] += upper_off_[k];
   narrow_.index.resize(narrow_.start[nr]);
 #pragma omp parallel for schedule(static)
   for (std::int64_t k = 0; k < std::int64_t(nr); ++k)
@@ -482,37 +496,66 @@ void MpsSolver::short_range_pass(double dt) {
 }
 
 // The PPE matrix from the candidates of short_range_pass: row u is row k = row_of_unknown_[u]
-// of the wide lists, compacted in place (neighbours without an unknown dropped, the cloud
-// index replaced by the unknown). Rows keep the wide lists' capacity (rows with gaps).
+// of the wide lists, neighbours without an unknown dropped, the cloud index replaced by the
+// unknown. Only the upper triangle where the solver reads no more (written into its slot of
+// the upper form: no compaction of the full rows and no copy in the CG), else the full rows,
+// compacted in place (they keep the wide lists' capacity: rows with gaps).
 void MpsSolver::finish_ppe() {
-  const std::size_t n = row_of_unknown_.size();
+  const std::size_t n = row_of_unknown_.size(), nf = c_.n_fluid;
+  const bool full = solver_->needs_full_rows();
   a_.n = n;
-  a_.start.resize(n), a_.end.resize(n), a_.diag.resize(n), a_.upper.resize(n);
+  a_.diag.resize(n);
+  if (full) a_.start.resize(n), a_.end.resize(n), a_.ubegin.clear(), a_.uend.clear();
+  else {
+    a_.start.clear(), a_.end.clear();
+    a_.ubegin.resize(n), a_.uend.resize(n);
+    a_.ucol.resize(upper_off_[rows_.size()]), a_.uval.resize(upper_off_[rows_.size()]);
+  }
   std::uint32_t* acol = a_.col.data();
   float* aval = a_.val.data();
+  std::uint32_t* ucol = a_.ucol.data();
+  float* uval = a_.uval.data();
   const std::int32_t* uop = unknown_of_point_.data();
   const std::uint8_t* neu = neumann_.data();
   bool sorted = true;
 #pragma omp parallel for schedule(static) reduction(&& : sorted)
   for (std::int64_t u = 0; u < std::int64_t(n); ++u) {
     const std::uint32_t k = row_of_unknown_[u];
-    std::uint32_t out = sr_.start[k], lower = 0;
     std::int32_t last = -1;
     double d = ppe_diag_[k];
-    for (std::uint32_t e = sr_.start[k]; e < ppe_end_[k]; ++e) {
-      const std::int32_t col = uop[acol[e]];
-      if (col >= 0) acol[out] = std::uint32_t(col), aval[out] = aval[e], ++out;
-      else if (neu[acol[e]]) d += double(aval[e]);  // a dry wall: no flux, its a_ij (aval = -a_ij) off the diagonal
-      lower += std::uint32_t((col >= 0) & (col < std::int32_t(u)));
-      sorted = sorted && (col < 0 || col > last);
-      last = std::max(last, col);
+    if (full) {
+      std::uint32_t out = sr_.start[k];
+      for (std::uint32_t e = sr_.start[k]; e < ppe_end_[k]; ++e) {
+        const std::int32_t col = uop[acol[e]];
+        if (col >= 0) acol[out] = std::uint32_t(col), aval[out] = aval[e], ++out;
+        else if (neu[acol[e]]) d += double(aval[e]);  // a dry wall: no flux, its a_ij (aval = -a_ij) off the diagonal
+        sorted = sorted && (col < 0 || col > last);
+        last = std::max(last, col);
+      }
+      a_.start[u] = sr_.start[k];
+      a_.end[u] = out;
+    } else {
+      // The lower candidates only for their dry walls (the diagonal, in the same order as the
+      // full rows'); Neumann points are walls, so a fluid row's lower candidates have none.
+      if (rows_[k] >= nf)
+        for (std::uint32_t e = sr_.start[k]; e < ppe_upper_[k]; ++e)
+          if (neu[acol[e]]) d += double(aval[e]);
+      std::uint32_t out = upper_off_[k];
+      for (std::uint32_t e = ppe_upper_[k]; e < ppe_end_[k]; ++e) {
+        const std::int32_t col = uop[acol[e]];
+        if (col >= 0) ucol[out] = std::uint32_t(col), uval[out] = aval[e], ++out;
+        else if (neu[acol[e]]) d += double(aval[e]);
+        sorted = sorted && (col < 0 || col > last);
+        last = std::max(last, col);
+      }
+      sorted = sorted && (out == upper_off_[k] || ucol[upper_off_[k]] > std::uint32_t(u));
+      a_.ubegin[u] = upper_off_[k];
+      a_.uend[u] = out;
     }
-    a_.start[u] = sr_.start[k];
-    a_.upper[u] = sr_.start[k] + lower;  // rows in cloud order and unknowns too: sorted rows
-    a_.end[u] = out;
     a_.diag[u] = d;
   }
-  if (!sorted) throw std::logic_error("MPS: PPE rows not sorted by column (a_.upper would be wrong)");
+  // Rows in cloud order and unknowns too: sorted rows (the CG reads the last entry as the largest).
+  if (!sorted) throw std::logic_error("MPS: PPE rows not sorted by column");
   if (prm_.preconditioner != "twolevel") {
     a_.group.clear(), a_.n_groups = 0;
     return;

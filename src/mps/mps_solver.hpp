@@ -140,6 +140,10 @@ class MpsSolver {
   // a Neumann neighbour in the PPE, not p = 0 (docs/mps.md, "Walls").
   std::vector<std::uint8_t> neumann_;
   std::vector<std::uint32_t> narrow_tmp_, ppe_end_;  // per row of wide_: narrow and PPE candidates
+  // Per row of wide_: the first PPE candidate above the row's point (rows sorted), and the
+  // row's slot in the upper-triangle form of the matrix, ucol/uval[upper_off_[k], ..[k + 1]).
+  std::vector<std::uint32_t> ppe_upper_, upper_off_;
+  std::vector<std::uint32_t> sr_split_;  // per row of sr_: one past its entries up to the row's point
   std::vector<double> ppe_diag_, ux_, uy_, uz_;  // ux_..: positions of the unknowns (aggregates)
   std::vector<std::uint32_t> coarse_cells_;
   PpeMatrix a_;

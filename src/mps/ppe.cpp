@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <numeric>
+#include <utility>
 
 #include "mps/operators.hpp"
 
@@ -11,14 +12,43 @@ namespace mpspd::mps {
 
 std::size_t PpeMatrix::nonzeros() const {
   std::size_t s = n;
-  for (std::size_t i = 0; i < n; ++i) s += end[i] - start[i];
+  if (has_rows())
+    for (std::size_t i = 0; i < n; ++i) s += end[i] - start[i];
+  else if (has_upper())
+    for (std::size_t i = 0; i < n; ++i) s += 2 * std::size_t(uend[i] - ubegin[i]);
   return s;
 }
 
 void PpeMatrix::multiply(const double* x, double* y) const {
   const std::int64_t nn = std::int64_t(n);
+  if (has_rows() || !has_upper()) {
 #pragma omp parallel for schedule(static)
-  for (std::int64_t i = 0; i < nn; ++i) y[i] = row_times(std::size_t(i), x);
+    for (std::int64_t i = 0; i < nn; ++i) y[i] = row_times(std::size_t(i), x);
+    return;
+  }
+  // Upper triangle only: a serial scatter (a check, not the CG's SpMV).
+  for (std::size_t i = 0; i < n; ++i) y[i] = diag[i] * x[i];
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::uint32_t e = ubegin[i]; e < uend[i]; ++e) {
+      const std::uint32_t j = ucol[e];
+      y[i] += double(uval[e]) * x[j];
+      y[j] += double(uval[e]) * x[i];
+    }
+}
+
+void PpeMatrix::extract_upper() {
+  ubegin.resize(n), uend.resize(n);
+  ucol.clear(), uval.clear();
+  std::vector<std::pair<std::uint32_t, float>> row;
+  for (std::size_t i = 0; i < n; ++i) {
+    row.clear();
+    for (std::uint32_t e = start[i]; e < end[i]; ++e)
+      if (col[e] > i) row.emplace_back(col[e], val[e]);
+    std::stable_sort(row.begin(), row.end(), [](const auto& p, const auto& q) { return p.first < q.first; });
+    ubegin[i] = std::uint32_t(ucol.size());
+    for (const auto& [j, v] : row) ucol.push_back(j), uval.push_back(v);
+    uend[i] = std::uint32_t(ucol.size());
+  }
 }
 
 void geometric_groups(const double* x, const double* y, const double* z, std::size_t n, const Aabb& box,
@@ -81,6 +111,7 @@ void assemble_ppe(const Cloud& c, const PpeInputs& in, const std::vector<std::ui
   a.start.resize(n);
   a.end.resize(n);
   a.diag.resize(n);
+  a.ubegin.clear(), a.uend.clear();  // full rows only
   // Capacity: the neighbour count of each row, laid out in unknown order.
   std::size_t cap = 0;
   for (std::size_t u = 0; u < n; ++u) {

@@ -12,18 +12,23 @@
 
 namespace mpspd::mps {
 
-/// Rows with gaps: row i holds entries [start[i], end[i]) of col/val (the capacity of a row
-/// is its neighbour count, so assembly writes in place in one parallel pass). Off-diagonal
-/// values are float (half the memory traffic of the SpMV; relative precision 6e-8 is far
-/// below any PPE tolerance), the diagonal is kept apart in double.
+/// Two forms of the off-diagonal part, either or both (an empty start / ubegin: that form is
+/// absent; has_rows() / has_upper()), both with gaps between rows (a row's capacity is fixed
+/// before assembly, so assembly writes in place in one parallel pass):
+/// - full rows: row i holds entries [start[i], end[i]) of col/val;
+/// - upper triangle only: row i's entries j > i, sorted by column, are [ubegin[i], uend[i]) of
+///   ucol/uval. The form the CG reads; assembling it directly saves the CG a copy a solve.
+/// Off-diagonal values are float (half the memory traffic of the SpMV; relative precision 6e-8
+/// is far below any PPE tolerance), the diagonal is kept apart in double.
 struct PpeMatrix {
   std::size_t n = 0;
   std::vector<std::uint32_t> start, end, col;
   std::vector<float> val;
   std::vector<double> diag;
-  /// Optional (empty: none): rows sorted by column, and row i's entries j > i (the upper
-  /// triangle the CG reads) are [upper[i], end[i]). Saves the CG an extraction pass.
-  std::vector<std::uint32_t> upper;
+  std::vector<std::uint32_t> ubegin, uend, ucol;
+  std::vector<float> uval;
+  bool has_rows() const { return start.size() == n && end.size() == n; }
+  bool has_upper() const { return ubegin.size() == n && uend.size() == n; }
   /// Coarse space of the two-level preconditioner (pressure_solver.hpp): the aggregate of
   /// each unknown, 0 .. n_groups-1 (empty: none). Aggregates numbered so that coupled ones
   /// are close in number (a narrow envelope of the coarse matrix).
@@ -31,9 +36,12 @@ struct PpeMatrix {
   std::vector<std::uint32_t> group, group_first;
   std::size_t n_groups = 0;
   std::size_t nonzeros() const;  // off-diagonal entries in use, plus the diagonal
-  /// y = A x.
+  /// y = A x (from the full rows where present, else from the upper triangle).
   void multiply(const double* x, double* y) const;
-  /// (A x)_i. Four partial sums over the row: a single accumulator made the SpMV wait on
+  /// The upper-triangle form from the full rows (rows in their order; for tests and callers
+  /// that assemble full rows).
+  void extract_upper();
+  /// (A x)_i from the full rows. Four partial sums over the row: a single accumulator made the SpMV wait on
   /// the latency of each add (docs/performance.md, "MPS fluid"); the order is fixed, so the
   /// result does not depend on the thread count.
   double row_times(std::size_t i, const double* x) const {

@@ -27,6 +27,7 @@ class OwnCg : public PressureSolver {
  public:
   enum class Pre { kNone, kJacobi, kBlockSgs, kTwoLevel };
   explicit OwnCg(Pre pre) : pre_(pre) {}
+  bool needs_full_rows() const override { return pre_ == Pre::kBlockSgs; }
   std::string name() const override {
     return pre_ == Pre::kJacobi      ? "cg+jacobi"
            : pre_ == Pre::kBlockSgs  ? "cg+block-sgs"
@@ -40,6 +41,9 @@ class OwnCg : public PressureSolver {
     SolveStats st;
     if (n == 0) return st.converged = true, st;
     const bool sgs = pre_ == Pre::kBlockSgs;
+    // The upper triangle the SpMV reads: the matrix's own where it has one, else extracted.
+    const bool given = a.has_upper();
+    if ((sgs || !given) && !a.has_rows()) throw std::invalid_argument("PPE solver: the matrix has no full rows");
     const bool two = pre_ == Pre::kTwoLevel;
     if (two && (a.group.size() != n || a.n_groups == 0))
       throw std::invalid_argument("two-level PPE preconditioner: the matrix has no aggregates");
@@ -54,7 +58,8 @@ class OwnCg : public PressureSolver {
     const std::int64_t nb = std::int64_t((n + kBlock - 1) / kBlock);
     r_.resize(n), z_.resize(n), p_.resize(n), q_.resize(n), inv_.resize(n);
     part_.resize(3 * std::size_t(nb));
-    ustart_.resize(n + 1), toff_.resize(std::size_t(nb) + 1);
+    if (!given) ustart_.resize(n + 1);
+    toff_.resize(std::size_t(nb) + 1);
     if (sgs) lend_.resize(n), uend_.resize(n), lcol_.resize(a.col.size()), lval_.resize(a.col.size());
     double *r = r_.data(), *z = z_.data(), *p = p_.data(), *q = q_.data(), *inv = inv_.data();
     // Block sums: pa for b.b and p.q, pb and pc for r.z and r.r. A buffer is written again only
@@ -63,10 +68,10 @@ class OwnCg : public PressureSolver {
     const double* bv = b.data();
     const Pre pre = pre_;
     std::uint32_t* us = ustart_.data();
-    // The upper triangle the SpMV reads: row i's entries j > i are uc/uv[ub[i] .. ue[i]).
-    const bool given = a.upper.size() == n;
-    const std::uint32_t *ub = us, *ue = us + 1, *uc = nullptr;  // set after the resize below
-    const float* uv = nullptr;
+    // Row i's entries j > i are uc/uv[ub[i] .. ue[i]); extracted: uc/uv set after the resize below.
+    const std::uint32_t *ub = given ? a.ubegin.data() : us, *ue = given ? a.uend.data() : us + 1;
+    const std::uint32_t* uc = given ? a.ucol.data() : nullptr;
+    const float* uv = given ? a.uval.data() : nullptr;
     std::size_t* toff = toff_.data();
     // Sum of the block sums in block order (every thread, same order).
     auto total = [nb](const double* part) {
@@ -165,23 +170,23 @@ class OwnCg : public PressureSolver {
     double rr = 0, bb = 0;
 #pragma omp parallel
     {
-      // Setup: the upper triangle in compact rows (counts, then entries; a copy of each row's
-      // suffix when the matrix gives it: the SpMV over the rows with gaps of the matrix itself
-      // ran 2.7x slower, docs/performance.md), the tail extents, the preconditioner.
+      // Setup: the upper triangle in compact rows where the matrix has none (counts, then
+      // entries: the SpMV over the full rows' gaps ran 2.7x slower, docs/performance.md; the
+      // matrix's own upper form has small gaps only), the tail extents, the preconditioner.
+      if (!given) {
 #pragma omp for schedule(static)
-      for (std::size_t i = 0; i < n; ++i) {
-        std::uint32_t c = 0;
-        if (given) c = a.end[i] - a.upper[i];
-        else
+        for (std::size_t i = 0; i < n; ++i) {
+          std::uint32_t c = 0;
           for (std::uint32_t e = a.start[i]; e < a.end[i]; ++e) c += std::uint32_t(a.col[e] > i);
-        us[i + 1] = c;
-      }
+          us[i + 1] = c;
+        }
 #pragma omp single
-      {
-        us[0] = 0;
-        for (std::size_t i = 0; i < n; ++i) us[i + 1] += us[i];
-        ucol_.resize(us[n]), uval_.resize(us[n]);
-        uc = ucol_.data(), uv = uval_.data();
+        {
+          us[0] = 0;
+          for (std::size_t i = 0; i < n; ++i) us[i + 1] += us[i];
+          ucol_.resize(us[n]), uval_.resize(us[n]);
+          uc = ucol_.data(), uv = uval_.data();
+        }
       }
 #pragma omp for schedule(static)
       for (std::int64_t k = 0; k < nb; ++k) {
@@ -192,9 +197,7 @@ class OwnCg : public PressureSolver {
           s += bv[i] * bv[i];
           inv[i] = pre == Pre::kNone ? 1.0 : 1.0 / a.diag[i];
           if (given) {  // sorted rows: the last entry is the largest column
-            std::copy(a.col.begin() + a.upper[i], a.col.begin() + a.end[i], ucol_.begin() + us[i]);
-            std::copy(a.val.begin() + a.upper[i], a.val.begin() + a.end[i], uval_.begin() + us[i]);
-            if (a.end[i] > a.upper[i]) reach = std::max<std::size_t>(reach, a.col[a.end[i] - 1] + 1);
+            if (ue[i] > ub[i]) reach = std::max<std::size_t>(reach, uc[ue[i] - 1] + 1);
           } else {
             const std::uint32_t* col = a.col.data();
             const float* val = a.val.data();
@@ -437,6 +440,7 @@ class EigenIcCg : public PressureSolver {
     SolveStats st;
     const Eigen::Index n = Eigen::Index(a.n);
     if (n == 0) return st.converged = true, st;
+    if (!a.has_rows()) throw std::invalid_argument("PPE solver: the matrix has no full rows");
     trip_.clear();
     trip_.reserve(a.nonzeros());
     for (Eigen::Index i = 0; i < n; ++i) {

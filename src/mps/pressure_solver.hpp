@@ -20,6 +20,9 @@ class PressureSolver {
  public:
   virtual ~PressureSolver() = default;
   virtual std::string name() const = 0;
+  /// Whether solve() reads the full rows of the matrix; if not, the upper-triangle form
+  /// (PpeMatrix::has_upper) is enough and the caller may assemble only that.
+  virtual bool needs_full_rows() const { return true; }
   /// Solves A x = b to |b - A x| <= tol |b|, starting from the x given (warm start).
   virtual SolveStats solve(const PpeMatrix& a, const std::vector<double>& b, std::vector<double>& x, double tol,
                            int max_iterations) = 0;

@@ -3,9 +3,13 @@
 // The solvers reach the requested tolerance, with a warm start taking fewer iterations.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <random>
+#include <stdexcept>
+#include <utility>
+#include <vector>
 
 #include "mps/cloud.hpp"
 #include "mps/ppe.hpp"
@@ -152,4 +156,42 @@ TEST(MpsPpe, ClusterWithoutFreeSurfaceIsSolvable) {
   const SolveStats st = s->solve(a, rhs, x, 1e-6, 20000);
   EXPECT_TRUE(st.converged);
   for (double v : x) ASSERT_TRUE(std::isfinite(v));
+}
+
+TEST(MpsPpe, UpperFormSolvesLikeTheFullRows) {
+  Block b(10);
+  // Full rows sorted by column: then the CG's own extraction and the given upper form hold
+  // the same entries in the same order, and the solves must agree to the bit.
+  for (std::size_t i = 0; i < b.a.n; ++i) {
+    std::vector<std::pair<std::uint32_t, float>> row;
+    for (std::uint32_t e = b.a.start[i]; e < b.a.end[i]; ++e) row.emplace_back(b.a.col[e], b.a.val[e]);
+    std::sort(row.begin(), row.end());
+    for (std::size_t q = 0; q < row.size(); ++q) b.a.col[b.a.start[i] + q] = row[q].first, b.a.val[b.a.start[i] + q] = row[q].second;
+  }
+  PpeMatrix up = b.a;
+  up.extract_upper();
+  up.start.clear(), up.end.clear(), up.col.clear(), up.val.clear();
+  ASSERT_TRUE(up.has_upper());
+  ASSERT_FALSE(up.has_rows());
+  EXPECT_EQ(up.nonzeros(), b.a.nonzeros());  // symmetric: twice the upper part
+  std::vector<double> rhs(b.a.n), y0(b.a.n), y1(b.a.n);
+  for (std::size_t i = 0; i < b.a.n; ++i) rhs[i] = 1000.0 + 10.0 * std::sin(double(i));
+  b.a.multiply(rhs.data(), y0.data());
+  up.multiply(rhs.data(), y1.data());
+  for (std::size_t i = 0; i < b.a.n; ++i) EXPECT_NEAR(y1[i], y0[i], 1e-12 * b.a.diag[i] * 1000.0);
+  for (const char* pre : {"jacobi", "none", "twolevel"}) {
+    auto s = make_pressure_solver("cg", pre);
+    EXPECT_FALSE(s->needs_full_rows()) << pre;
+    std::vector<double> x0(b.a.n, 0.0), x1(b.a.n, 0.0);
+    const SolveStats s0 = s->solve(b.a, rhs, x0, 1e-8, 5000);
+    const SolveStats s1 = s->solve(up, rhs, x1, 1e-8, 5000);
+    EXPECT_TRUE(s1.converged) << pre;
+    EXPECT_EQ(s0.iterations, s1.iterations) << pre;
+    EXPECT_EQ(s0.residual, s1.residual) << pre;
+    for (std::size_t i = 0; i < x0.size(); ++i) ASSERT_EQ(x0[i], x1[i]) << pre << " unknown " << i;
+  }
+  // The block SGS and IC need the full rows.
+  for (const char* pre : {"sgs", "ic"}) EXPECT_TRUE(make_pressure_solver("cg", pre)->needs_full_rows()) << pre;
+  std::vector<double> x(b.a.n, 0.0);
+  EXPECT_THROW(make_pressure_solver("cg", "sgs")->solve(up, rhs, x, 1e-8, 100), std::invalid_argument);
 }
