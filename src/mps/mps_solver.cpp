@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <type_traits>
 
 #include "core/cell_sort.hpp"
 #include "core/error.hpp"
@@ -422,20 +423,23 @@ void MpsSolver::short_range_pass(double dt) {
       float* A = aval + b;
       std::uint32_t* N = ncol + b;  // the short list, in place
       const double xi = X[i], yi = Y[i], zi = Z[i], ui = U[i], vi = V[i], wi = W[i];
-      const bool i_fluid = kind[i] == kFluid;
+      // Dummies take no part in the PPE; wall-wall pairs may be left out (docs/mps.md, "Walls"):
+      // bit k of `accept` says whether a neighbour of kind k is a PPE pair of this row (a shift
+      // instead of three compares: the loop below is bound by its instruction count).
+      // Only the PPE pairs are kept: the diagonal sum below then runs over the same pairs in
+      // the same order whatever the view holds beyond r_pnd (skin-independent bits).
+      const std::uint32_t accept = (1u << kFluid) | ((wall_wall || kind[i] == kFluid) ? 1u << kWall : 0u);
       std::uint32_t t = 0, tn = 0;
+      // Local copies: the shared ones are read through a pointer, and the stores to R2 (double)
+      // could alias them, so they were loaded again at every entry.
+      const double l2 = rl2, p2 = rp2;
       auto filter = [&](std::uint32_t q) {
         const std::uint32_t j = idx[q];
         const double dx = X[j] - xi, dy = Y[j] - yi, dz = Z[j] - zi;
         const double r2 = dx * dx + dy * dy + dz * dz;
-        const std::uint8_t kj = kind[j];
-        // Dummies take no part in the PPE; wall-wall pairs may be left out (docs/mps.md, "Walls").
-        // Only the PPE pairs are kept: the diagonal sum below then runs over the same pairs in
-        // the same order whatever the view holds beyond r_pnd (skin-independent bits).
-        const bool in_ppe = (kj != kDummy) & (wall_wall | i_fluid | (kj == kFluid));
         J[t] = j, R2[t] = r2;
         N[tn] = j;
-        t += std::uint32_t((r2 < rl2) & in_ppe), tn += std::uint32_t(r2 < rp2);
+        t += std::uint32_t(r2 < l2) & (accept >> kind[j]), tn += std::uint32_t(r2 < p2);
       };
       // Rows are sorted: the view's entries below the row's point come first (sr_split_), and
       // the PPE candidates kept from them are the row's lower part.
@@ -505,15 +509,22 @@ void MpsSolver::finish_ppe() {
   const bool full = solver_->needs_full_rows();
   a_.n = n;
   a_.diag.resize(n);
+  // 16-bit columns where every unknown's index fits (PpeMatrix::upper16).
+  const bool narrow = n <= 65536;
+  a_.upper16 = !full && narrow;
   if (full) a_.start.resize(n), a_.end.resize(n), a_.ubegin.clear(), a_.uend.clear();
   else {
     a_.start.clear(), a_.end.clear();
     a_.ubegin.resize(n), a_.uend.resize(n);
-    a_.ucol.resize(upper_off_[rows_.size()]), a_.uval.resize(upper_off_[rows_.size()]);
+    (narrow ? a_.ucol.clear() : a_.ucol16.clear());
+    if (narrow) a_.ucol16.resize(upper_off_[rows_.size()]);
+    else a_.ucol.resize(upper_off_[rows_.size()]);
+    a_.uval.resize(upper_off_[rows_.size()]);
   }
   std::uint32_t* acol = a_.col.data();
   float* aval = a_.val.data();
   std::uint32_t* ucol = a_.ucol.data();
+  std::uint16_t* ucol16 = a_.ucol16.data();
   float* uval = a_.uval.data();
   const std::int32_t* uop = unknown_of_point_.data();
   const std::uint8_t* neu = neumann_.data();
@@ -541,14 +552,19 @@ void MpsSolver::finish_ppe() {
         for (std::uint32_t e = sr_.start[k]; e < ppe_upper_[k]; ++e)
           if (neu[acol[e]]) d += double(aval[e]);
       std::uint32_t out = upper_off_[k];
-      for (std::uint32_t e = ppe_upper_[k]; e < ppe_end_[k]; ++e) {
-        const std::int32_t col = uop[acol[e]];
-        if (col >= 0) ucol[out] = std::uint32_t(col), uval[out] = aval[e], ++out;
-        else if (neu[acol[e]]) d += double(aval[e]);
-        sorted = sorted && (col < 0 || col > last);
-        last = std::max(last, col);
-      }
-      sorted = sorted && (out == upper_off_[k] || ucol[upper_off_[k]] > std::uint32_t(u));
+      auto write = [&](auto* cols) {
+        using Col = std::remove_pointer_t<decltype(cols)>;
+        for (std::uint32_t e = ppe_upper_[k]; e < ppe_end_[k]; ++e) {
+          const std::int32_t col = uop[acol[e]];
+          if (col >= 0) cols[out] = Col(col), uval[out] = aval[e], ++out;
+          else if (neu[acol[e]]) d += double(aval[e]);
+          sorted = sorted && (col < 0 || col > last);
+          last = std::max(last, col);
+        }
+        sorted = sorted && (out == upper_off_[k] || cols[upper_off_[k]] > u);
+      };
+      if (narrow) write(ucol16);
+      else write(ucol);
       a_.ubegin[u] = upper_off_[k];
       a_.uend[u] = out;
     }

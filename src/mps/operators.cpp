@@ -1,6 +1,8 @@
 #include "mps/operators.hpp"
 
 #include <algorithm>
+#include <bit>
+#include <cstdint>
 #include <cmath>
 #include <vector>
 
@@ -136,6 +138,7 @@ void vector_laplacian(const Cloud& c, const std::uint32_t* rows, const NeighborL
                       double* ly, double* lz, std::size_t count) {
   const std::int64_t n = std::int64_t(std::min(count, list.queries()));
   const double scale = 2.0 * kDim / (kc.n0 * kc.lambda), re = kc.re, re2 = re * re;
+  const std::uint64_t re2_bits = std::bit_cast<std::uint64_t>(re2) - 1;
   const double *X = c.x.data(), *Y = c.y.data(), *Z = c.z.data();
 #pragma omp parallel
   {
@@ -153,7 +156,10 @@ void vector_laplacian(const Cloud& c, const std::uint32_t* rows, const NeighborL
         const double dx = X[j] - xi, dy = Y[j] - yi, dz = Z[j] - zi;
         const double r2 = dx * dx + dy * dy + dz * dz;
         R2[t] = r2, DU[t] = ux[j] - ui, DV[t] = uy[j] - vi, DW[t] = uz[j] - wi;
-        t += std::size_t((r2 < re2) & (r2 != 0.0));  // coincident points carry no direction
+        // 0 < r2 < re2 (coincident points carry no direction) in one unsigned compare of the
+        // bits (r2 >= +0, where the bits order like the values): fewer instructions in a loop
+        // bound by them.
+        t += std::size_t(std::bit_cast<std::uint64_t>(r2) - 1 < re2_bits);
       }
       double sx = 0, sy = 0, sz = 0;
 #pragma omp simd reduction(+ : sx, sy, sz)

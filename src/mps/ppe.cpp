@@ -30,15 +30,15 @@ void PpeMatrix::multiply(const double* x, double* y) const {
   for (std::size_t i = 0; i < n; ++i) y[i] = diag[i] * x[i];
   for (std::size_t i = 0; i < n; ++i)
     for (std::uint32_t e = ubegin[i]; e < uend[i]; ++e) {
-      const std::uint32_t j = ucol[e];
+      const std::uint32_t j = upper_col(e);
       y[i] += double(uval[e]) * x[j];
       y[j] += double(uval[e]) * x[i];
     }
 }
 
-void PpeMatrix::extract_upper() {
+void PpeMatrix::extract_upper(bool narrow) {
   ubegin.resize(n), uend.resize(n);
-  ucol.clear(), uval.clear();
+  ucol.clear(), uval.clear(), ucol16.clear();
   std::vector<std::pair<std::uint32_t, float>> row;
   for (std::size_t i = 0; i < n; ++i) {
     row.clear();
@@ -49,6 +49,8 @@ void PpeMatrix::extract_upper() {
     for (const auto& [j, v] : row) ucol.push_back(j), uval.push_back(v);
     uend[i] = std::uint32_t(ucol.size());
   }
+  upper16 = narrow && n <= 65536;
+  if (upper16) ucol16.assign(ucol.begin(), ucol.end()), ucol.clear();
 }
 
 void geometric_groups(const double* x, const double* y, const double* z, std::size_t n, const Aabb& box,
@@ -111,7 +113,7 @@ void assemble_ppe(const Cloud& c, const PpeInputs& in, const std::vector<std::ui
   a.start.resize(n);
   a.end.resize(n);
   a.diag.resize(n);
-  a.ubegin.clear(), a.uend.clear();  // full rows only
+  a.ubegin.clear(), a.uend.clear(), a.upper16 = false;  // full rows only
   // Capacity: the neighbour count of each row, laid out in unknown order.
   std::size_t cap = 0;
   for (std::size_t u = 0; u < n; ++u) {

@@ -27,6 +27,11 @@ struct PpeMatrix {
   std::vector<double> diag;
   std::vector<std::uint32_t> ubegin, uend, ucol;
   std::vector<float> uval;
+  /// The upper form's columns are ucol16 (not ucol): where every column fits in 16 bits
+  /// (n <= 65536), 6 B an entry instead of 8 in the SpMV's stream.
+  bool upper16 = false;
+  std::vector<std::uint16_t> ucol16;
+  std::uint32_t upper_col(std::size_t e) const { return upper16 ? ucol16[e] : ucol[e]; }
   bool has_rows() const { return start.size() == n && end.size() == n; }
   bool has_upper() const { return ubegin.size() == n && uend.size() == n; }
   /// Coarse space of the two-level preconditioner (pressure_solver.hpp): the aggregate of
@@ -38,9 +43,9 @@ struct PpeMatrix {
   std::size_t nonzeros() const;  // off-diagonal entries in use, plus the diagonal
   /// y = A x (from the full rows where present, else from the upper triangle).
   void multiply(const double* x, double* y) const;
-  /// The upper-triangle form from the full rows (rows in their order; for tests and callers
-  /// that assemble full rows).
-  void extract_upper();
+  /// The upper-triangle form from the full rows (each row's entries sorted by column; for tests
+  /// and callers that assemble full rows), in 16-bit columns if `narrow` and they fit.
+  void extract_upper(bool narrow = false);
   /// (A x)_i from the full rows. Four partial sums over the row: a single accumulator made the SpMV wait on
   /// the latency of each add (docs/performance.md, "MPS fluid"); the order is fixed, so the
   /// result does not depend on the thread count.

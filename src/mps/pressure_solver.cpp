@@ -71,6 +71,8 @@ class OwnCg : public PressureSolver {
     // Row i's entries j > i are uc/uv[ub[i] .. ue[i]); extracted: uc/uv set after the resize below.
     const std::uint32_t *ub = given ? a.ubegin.data() : us, *ue = given ? a.uend.data() : us + 1;
     const std::uint32_t* uc = given ? a.ucol.data() : nullptr;
+    // 16-bit columns (PpeMatrix::upper16): 6 B an entry instead of 8 in the SpMV's stream.
+    const std::uint16_t* uc16 = given && a.upper16 ? a.ucol16.data() : nullptr;
     const float* uv = given ? a.uval.data() : nullptr;
     std::size_t* toff = toff_.data();
     // Sum of the block sums in block order (every thread, same order).
@@ -93,26 +95,30 @@ class OwnCg : public PressureSolver {
         // Where a_ij v_i goes: y[j] in the block, else tail[j - i1] (a select, no branch).
         auto at = [y, tail, i1](std::uint32_t j) { return j < i1 ? y + j : tail + (j - i1); };
         std::fill(y + i0, y + i1, 0.0);
-        for (std::size_t i = i0; i < i1; ++i) {
-          const double vi = v[i];
-          double s0 = 0, s1 = 0;
-          std::uint32_t e = ub[i];
-          const std::uint32_t e_end = ue[i];
-          for (; e + 2 <= e_end; e += 2) {
-            const std::uint32_t j0 = uc[e], j1 = uc[e + 1];
-            const double a0 = uv[e], a1 = uv[e + 1];
-            s0 += a0 * v[j0], s1 += a1 * v[j1];
-            *at(j0) += a0 * vi;
-            *at(j1) += a1 * vi;
+        auto block_rows = [&](const auto* cols) {
+          for (std::size_t i = i0; i < i1; ++i) {
+            const double vi = v[i];
+            double s0 = 0, s1 = 0;
+            std::uint32_t e = ub[i];
+            const std::uint32_t e_end = ue[i];
+            for (; e + 2 <= e_end; e += 2) {
+              const std::uint32_t j0 = cols[e], j1 = cols[e + 1];
+              const double a0 = uv[e], a1 = uv[e + 1];
+              s0 += a0 * v[j0], s1 += a1 * v[j1];
+              *at(j0) += a0 * vi;
+              *at(j1) += a1 * vi;
+            }
+            if (e < e_end) {
+              const std::uint32_t j0 = cols[e];
+              const double a0 = uv[e];
+              s0 += a0 * v[j0];
+              *at(j0) += a0 * vi;
+            }
+            y[i] += a.diag[i] * vi + (s0 + s1);
           }
-          if (e < e_end) {
-            const std::uint32_t j0 = uc[e];
-            const double a0 = uv[e];
-            s0 += a0 * v[j0];
-            *at(j0) += a0 * vi;
-          }
-          y[i] += a.diag[i] * vi + (s0 + s1);
-        }
+        };
+        if (uc16) block_rows(uc16);
+        else block_rows(uc);
       }
       // Tails of the earlier blocks into this block, in block order.
 #pragma omp for schedule(static)
@@ -197,7 +203,7 @@ class OwnCg : public PressureSolver {
           s += bv[i] * bv[i];
           inv[i] = pre == Pre::kNone ? 1.0 : 1.0 / a.diag[i];
           if (given) {  // sorted rows: the last entry is the largest column
-            if (ue[i] > ub[i]) reach = std::max<std::size_t>(reach, uc[ue[i] - 1] + 1);
+            if (ue[i] > ub[i]) reach = std::max<std::size_t>(reach, (uc16 ? uc16[ue[i] - 1] : uc[ue[i] - 1]) + 1u);
           } else {
             const std::uint32_t* col = a.col.data();
             const float* val = a.val.data();
@@ -228,7 +234,10 @@ class OwnCg : public PressureSolver {
         for (std::int64_t k = 0; k < nb; ++k) toff[k + 1] += toff[k];
         tail_.resize(toff[nb]);
       }
-      if (two) coarse_setup(a, ub, ue, uc, uv);
+      if (two) {
+        if (uc16) coarse_setup(a, ub, ue, uc16, uv);
+        else coarse_setup(a, ub, ue, uc, uv);
+      }
       const double bb_l = total(pa);
       if (bb_l == 0) {  // b = 0: x = 0 exactly
 #pragma omp for schedule(static)
@@ -323,7 +332,8 @@ class OwnCg : public PressureSolver {
   // in aggregate c), lower envelope stored by rows (row c: columns fenv_[c] .. c at eoff_[c]),
   // factorised in place (Cholesky; the envelope holds all fill). gstart_/grows_: the unknowns
   // of each aggregate in ascending order.
-  void coarse_setup(const PpeMatrix& a, const std::uint32_t* ub, const std::uint32_t* ue, const std::uint32_t* uc,
+  template <class Col>
+  void coarse_setup(const PpeMatrix& a, const std::uint32_t* ub, const std::uint32_t* ue, const Col* uc,
                     const float* uv);
   void envelope_solve(double* b) const;
   std::vector<std::uint32_t> gstart_, grows_, fenv_;
@@ -336,8 +346,9 @@ class OwnCg : public PressureSolver {
 };
 
 // Called by all threads of the solve's parallel region, after the upper triangle is extracted.
-void OwnCg::coarse_setup(const PpeMatrix& a, const std::uint32_t* ub, const std::uint32_t* ue,
-                         const std::uint32_t* uc, const float* uv) {
+template <class Col>
+void OwnCg::coarse_setup(const PpeMatrix& a, const std::uint32_t* ub, const std::uint32_t* ue, const Col* uc,
+                         const float* uv) {
   const std::size_t n = a.n, nc = a.n_groups;
   const std::uint32_t* grp = a.group.data();
 #pragma omp single

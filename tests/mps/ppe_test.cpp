@@ -173,6 +173,11 @@ TEST(MpsPpe, UpperFormSolvesLikeTheFullRows) {
   up.start.clear(), up.end.clear(), up.col.clear(), up.val.clear();
   ASSERT_TRUE(up.has_upper());
   ASSERT_FALSE(up.has_rows());
+  PpeMatrix up16 = b.a;  // the same entries in 16-bit columns
+  up16.extract_upper(true);
+  up16.start.clear(), up16.end.clear(), up16.col.clear(), up16.val.clear();
+  ASSERT_TRUE(up16.upper16);
+  ASSERT_EQ(up16.ucol16.size(), up.ucol.size());
   EXPECT_EQ(up.nonzeros(), b.a.nonzeros());  // symmetric: twice the upper part
   std::vector<double> rhs(b.a.n), y0(b.a.n), y1(b.a.n);
   for (std::size_t i = 0; i < b.a.n; ++i) rhs[i] = 1000.0 + 10.0 * std::sin(double(i));
@@ -185,10 +190,14 @@ TEST(MpsPpe, UpperFormSolvesLikeTheFullRows) {
     std::vector<double> x0(b.a.n, 0.0), x1(b.a.n, 0.0);
     const SolveStats s0 = s->solve(b.a, rhs, x0, 1e-8, 5000);
     const SolveStats s1 = s->solve(up, rhs, x1, 1e-8, 5000);
+    std::vector<double> x2(b.a.n, 0.0);
+    const SolveStats s2 = s->solve(up16, rhs, x2, 1e-8, 5000);
     EXPECT_TRUE(s1.converged) << pre;
     EXPECT_EQ(s0.iterations, s1.iterations) << pre;
     EXPECT_EQ(s0.residual, s1.residual) << pre;
+    EXPECT_EQ(s0.iterations, s2.iterations) << pre;
     for (std::size_t i = 0; i < x0.size(); ++i) ASSERT_EQ(x0[i], x1[i]) << pre << " unknown " << i;
+    for (std::size_t i = 0; i < x0.size(); ++i) ASSERT_EQ(x0[i], x2[i]) << pre << " 16-bit, unknown " << i;
   }
   // The block SGS and IC need the full rows.
   for (const char* pre : {"sgs", "ic"}) EXPECT_TRUE(make_pressure_solver("cg", pre)->needs_full_rows()) << pre;
