@@ -148,14 +148,15 @@ void vector_laplacian(const Cloud& c, const std::uint32_t* rows, const NeighborL
       const std::uint32_t i = rows[k], b = list.start[k], e = list.start[k + 1];
       const std::size_t m = e - b;
       if (buf.size() < 4 * m) buf.resize(4 * m);
-      double *R2 = buf.data(), *DU = R2 + m, *DV = DU + m, *DW = DV + m;
+      double* B = buf.data();  // {r2, du, dv, dw} a pair: one base register in the loop below
       const double xi = X[i], yi = Y[i], zi = Z[i], ui = ux[i], vi = uy[i], wi = uz[i];
       std::size_t t = 0;
       for (std::uint32_t q = b; q < e; ++q) {
         const std::uint32_t j = list.index[q];
         const double dx = X[j] - xi, dy = Y[j] - yi, dz = Z[j] - zi;
         const double r2 = dx * dx + dy * dy + dz * dz;
-        R2[t] = r2, DU[t] = ux[j] - ui, DV[t] = uy[j] - vi, DW[t] = uz[j] - wi;
+        double* o = B + 4 * t;
+        o[0] = r2, o[1] = ux[j] - ui, o[2] = uy[j] - vi, o[3] = uz[j] - wi;
         // 0 < r2 < re2 (coincident points carry no direction) in one unsigned compare of the
         // bits (r2 >= +0, where the bits order like the values): fewer instructions in a loop
         // bound by them.
@@ -164,9 +165,10 @@ void vector_laplacian(const Cloud& c, const std::uint32_t* rows, const NeighborL
       double sx = 0, sy = 0, sz = 0;
 #pragma omp simd reduction(+ : sx, sy, sz)
       for (std::size_t q = 0; q < t; ++q) {
-        const double r = std::sqrt(R2[q]);
+        const double* o = B + 4 * q;
+        const double r = std::sqrt(o[0]);
         const double w = re / (0.85 * r + 0.15 * re) - 1.0;
-        sx += DU[q] * w, sy += DV[q] * w, sz += DW[q] * w;
+        sx += o[1] * w, sy += o[2] * w, sz += o[3] * w;
       }
       lx[k] = scale * sx, ly[k] = scale * sy, lz[k] = scale * sz;
     }
