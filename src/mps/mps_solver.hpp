@@ -143,7 +143,7 @@ class MpsSolver {
   // Per row of wide_: the first PPE candidate above the row's point (rows sorted), and the
   // row's slot in the upper-triangle form of the matrix, ucol/uval[upper_off_[k], ..[k + 1]).
   std::vector<std::uint32_t> ppe_upper_, upper_off_;
-  std::vector<std::uint32_t> sr_split_;  // per row of sr_: one past its entries up to the row's point
+  std::vector<std::uint32_t> sr_split_;  // per row of sr_: where in sr_.index its entries past its point begin
   std::vector<double> ppe_diag_, ux_, uy_, uz_;  // ux_..: positions of the unknowns (aggregates)
   std::vector<std::uint32_t> coarse_cells_;
   PpeMatrix a_;
