@@ -12,18 +12,28 @@
 
 namespace mpspd::mps {
 
-/// Rows with gaps: row i holds entries [start[i], end[i]) of col/val (the capacity of a row
-/// is its neighbour count, so assembly writes in place in one parallel pass). Off-diagonal
-/// values are float (half the memory traffic of the SpMV; relative precision 6e-8 is far
-/// below any PPE tolerance), the diagonal is kept apart in double.
+/// Two forms of the off-diagonal part, either or both (an empty start / ubegin: that form is
+/// absent; has_rows() / has_upper()), both with gaps between rows (a row's capacity is fixed
+/// before assembly, so assembly writes in place in one parallel pass):
+/// - full rows: row i holds entries [start[i], end[i]) of col/val;
+/// - upper triangle only: row i's entries j > i, sorted by column, are [ubegin[i], uend[i]) of
+///   ucol/uval. The form the CG reads; assembling it directly saves the CG a copy a solve.
+/// Off-diagonal values are float (half the memory traffic of the SpMV; relative precision 6e-8
+/// is far below any PPE tolerance), the diagonal is kept apart in double.
 struct PpeMatrix {
   std::size_t n = 0;
   std::vector<std::uint32_t> start, end, col;
   std::vector<float> val;
   std::vector<double> diag;
-  /// Optional (empty: none): rows sorted by column, and row i's entries j > i (the upper
-  /// triangle the CG reads) are [upper[i], end[i]). Saves the CG an extraction pass.
-  std::vector<std::uint32_t> upper;
+  std::vector<std::uint32_t> ubegin, uend, ucol;
+  std::vector<float> uval;
+  /// The upper form's columns are ucol16 (not ucol): where every column fits in 16 bits
+  /// (n <= 65536), 6 B an entry instead of 8 in the SpMV's stream.
+  bool upper16 = false;
+  std::vector<std::uint16_t> ucol16;
+  std::uint32_t upper_col(std::size_t e) const { return upper16 ? ucol16[e] : ucol[e]; }
+  bool has_rows() const { return start.size() == n && end.size() == n; }
+  bool has_upper() const { return ubegin.size() == n && uend.size() == n; }
   /// Coarse space of the two-level preconditioner (pressure_solver.hpp): the aggregate of
   /// each unknown, 0 .. n_groups-1 (empty: none). Aggregates numbered so that coupled ones
   /// are close in number (a narrow envelope of the coarse matrix).
@@ -31,9 +41,12 @@ struct PpeMatrix {
   std::vector<std::uint32_t> group, group_first;
   std::size_t n_groups = 0;
   std::size_t nonzeros() const;  // off-diagonal entries in use, plus the diagonal
-  /// y = A x.
+  /// y = A x (from the full rows where present, else from the upper triangle).
   void multiply(const double* x, double* y) const;
-  /// (A x)_i. Four partial sums over the row: a single accumulator made the SpMV wait on
+  /// The upper-triangle form from the full rows (each row's entries sorted by column; for tests
+  /// and callers that assemble full rows), in 16-bit columns if `narrow` and they fit.
+  void extract_upper(bool narrow = false);
+  /// (A x)_i from the full rows. Four partial sums over the row: a single accumulator made the SpMV wait on
   /// the latency of each add (docs/performance.md, "MPS fluid"); the order is fixed, so the
   /// result does not depend on the thread count.
   double row_times(std::size_t i, const double* x) const {

@@ -27,6 +27,7 @@ class OwnCg : public PressureSolver {
  public:
   enum class Pre { kNone, kJacobi, kBlockSgs, kTwoLevel };
   explicit OwnCg(Pre pre) : pre_(pre) {}
+  bool needs_full_rows() const override { return pre_ == Pre::kBlockSgs; }
   std::string name() const override {
     return pre_ == Pre::kJacobi      ? "cg+jacobi"
            : pre_ == Pre::kBlockSgs  ? "cg+block-sgs"
@@ -40,6 +41,9 @@ class OwnCg : public PressureSolver {
     SolveStats st;
     if (n == 0) return st.converged = true, st;
     const bool sgs = pre_ == Pre::kBlockSgs;
+    // The upper triangle the SpMV reads: the matrix's own where it has one, else extracted.
+    const bool given = a.has_upper();
+    if ((sgs || !given) && !a.has_rows()) throw std::invalid_argument("PPE solver: the matrix has no full rows");
     const bool two = pre_ == Pre::kTwoLevel;
     if (two && (a.group.size() != n || a.n_groups == 0))
       throw std::invalid_argument("two-level PPE preconditioner: the matrix has no aggregates");
@@ -54,7 +58,8 @@ class OwnCg : public PressureSolver {
     const std::int64_t nb = std::int64_t((n + kBlock - 1) / kBlock);
     r_.resize(n), z_.resize(n), p_.resize(n), q_.resize(n), inv_.resize(n);
     part_.resize(3 * std::size_t(nb));
-    ustart_.resize(n + 1), toff_.resize(std::size_t(nb) + 1);
+    if (!given) ustart_.resize(n + 1);
+    toff_.resize(std::size_t(nb) + 1);
     if (sgs) lend_.resize(n), uend_.resize(n), lcol_.resize(a.col.size()), lval_.resize(a.col.size());
     double *r = r_.data(), *z = z_.data(), *p = p_.data(), *q = q_.data(), *inv = inv_.data();
     // Block sums: pa for b.b and p.q, pb and pc for r.z and r.r. A buffer is written again only
@@ -63,10 +68,12 @@ class OwnCg : public PressureSolver {
     const double* bv = b.data();
     const Pre pre = pre_;
     std::uint32_t* us = ustart_.data();
-    // The upper triangle the SpMV reads: row i's entries j > i are uc/uv[ub[i] .. ue[i]).
-    const bool given = a.upper.size() == n;
-    const std::uint32_t *ub = us, *ue = us + 1, *uc = nullptr;  // set after the resize below
-    const float* uv = nullptr;
+    // Row i's entries j > i are uc/uv[ub[i] .. ue[i]); extracted: uc/uv set after the resize below.
+    const std::uint32_t *ub = given ? a.ubegin.data() : us, *ue = given ? a.uend.data() : us + 1;
+    const std::uint32_t* uc = given ? a.ucol.data() : nullptr;
+    // 16-bit columns (PpeMatrix::upper16): 6 B an entry instead of 8 in the SpMV's stream.
+    const std::uint16_t* uc16 = given && a.upper16 ? a.ucol16.data() : nullptr;
+    const float* uv = given ? a.uval.data() : nullptr;
     std::size_t* toff = toff_.data();
     // Sum of the block sums in block order (every thread, same order).
     auto total = [nb](const double* part) {
@@ -88,26 +95,30 @@ class OwnCg : public PressureSolver {
         // Where a_ij v_i goes: y[j] in the block, else tail[j - i1] (a select, no branch).
         auto at = [y, tail, i1](std::uint32_t j) { return j < i1 ? y + j : tail + (j - i1); };
         std::fill(y + i0, y + i1, 0.0);
-        for (std::size_t i = i0; i < i1; ++i) {
-          const double vi = v[i];
-          double s0 = 0, s1 = 0;
-          std::uint32_t e = ub[i];
-          const std::uint32_t e_end = ue[i];
-          for (; e + 2 <= e_end; e += 2) {
-            const std::uint32_t j0 = uc[e], j1 = uc[e + 1];
-            const double a0 = uv[e], a1 = uv[e + 1];
-            s0 += a0 * v[j0], s1 += a1 * v[j1];
-            *at(j0) += a0 * vi;
-            *at(j1) += a1 * vi;
+        auto block_rows = [&](const auto* cols) {
+          for (std::size_t i = i0; i < i1; ++i) {
+            const double vi = v[i];
+            double s0 = 0, s1 = 0;
+            std::uint32_t e = ub[i];
+            const std::uint32_t e_end = ue[i];
+            for (; e + 2 <= e_end; e += 2) {
+              const std::uint32_t j0 = cols[e], j1 = cols[e + 1];
+              const double a0 = uv[e], a1 = uv[e + 1];
+              s0 += a0 * v[j0], s1 += a1 * v[j1];
+              *at(j0) += a0 * vi;
+              *at(j1) += a1 * vi;
+            }
+            if (e < e_end) {
+              const std::uint32_t j0 = cols[e];
+              const double a0 = uv[e];
+              s0 += a0 * v[j0];
+              *at(j0) += a0 * vi;
+            }
+            y[i] += a.diag[i] * vi + (s0 + s1);
           }
-          if (e < e_end) {
-            const std::uint32_t j0 = uc[e];
-            const double a0 = uv[e];
-            s0 += a0 * v[j0];
-            *at(j0) += a0 * vi;
-          }
-          y[i] += a.diag[i] * vi + (s0 + s1);
-        }
+        };
+        if (uc16) block_rows(uc16);
+        else block_rows(uc);
       }
       // Tails of the earlier blocks into this block, in block order.
 #pragma omp for schedule(static)
@@ -165,23 +176,23 @@ class OwnCg : public PressureSolver {
     double rr = 0, bb = 0;
 #pragma omp parallel
     {
-      // Setup: the upper triangle in compact rows (counts, then entries; a copy of each row's
-      // suffix when the matrix gives it: the SpMV over the rows with gaps of the matrix itself
-      // ran 2.7x slower, docs/performance.md), the tail extents, the preconditioner.
+      // Setup: the upper triangle in compact rows where the matrix has none (counts, then
+      // entries: the SpMV over the full rows' gaps ran 2.7x slower, docs/performance.md; the
+      // matrix's own upper form has small gaps only), the tail extents, the preconditioner.
+      if (!given) {
 #pragma omp for schedule(static)
-      for (std::size_t i = 0; i < n; ++i) {
-        std::uint32_t c = 0;
-        if (given) c = a.end[i] - a.upper[i];
-        else
+        for (std::size_t i = 0; i < n; ++i) {
+          std::uint32_t c = 0;
           for (std::uint32_t e = a.start[i]; e < a.end[i]; ++e) c += std::uint32_t(a.col[e] > i);
-        us[i + 1] = c;
-      }
+          us[i + 1] = c;
+        }
 #pragma omp single
-      {
-        us[0] = 0;
-        for (std::size_t i = 0; i < n; ++i) us[i + 1] += us[i];
-        ucol_.resize(us[n]), uval_.resize(us[n]);
-        uc = ucol_.data(), uv = uval_.data();
+        {
+          us[0] = 0;
+          for (std::size_t i = 0; i < n; ++i) us[i + 1] += us[i];
+          ucol_.resize(us[n]), uval_.resize(us[n]);
+          uc = ucol_.data(), uv = uval_.data();
+        }
       }
 #pragma omp for schedule(static)
       for (std::int64_t k = 0; k < nb; ++k) {
@@ -192,9 +203,7 @@ class OwnCg : public PressureSolver {
           s += bv[i] * bv[i];
           inv[i] = pre == Pre::kNone ? 1.0 : 1.0 / a.diag[i];
           if (given) {  // sorted rows: the last entry is the largest column
-            std::copy(a.col.begin() + a.upper[i], a.col.begin() + a.end[i], ucol_.begin() + us[i]);
-            std::copy(a.val.begin() + a.upper[i], a.val.begin() + a.end[i], uval_.begin() + us[i]);
-            if (a.end[i] > a.upper[i]) reach = std::max<std::size_t>(reach, a.col[a.end[i] - 1] + 1);
+            if (ue[i] > ub[i]) reach = std::max<std::size_t>(reach, (uc16 ? uc16[ue[i] - 1] : uc[ue[i] - 1]) + 1u);
           } else {
             const std::uint32_t* col = a.col.data();
             const float* val = a.val.data();
@@ -225,7 +234,10 @@ class OwnCg : public PressureSolver {
         for (std::int64_t k = 0; k < nb; ++k) toff[k + 1] += toff[k];
         tail_.resize(toff[nb]);
       }
-      if (two) coarse_setup(a, ub, ue, uc, uv);
+      if (two) {
+        if (uc16) coarse_setup(a, ub, ue, uc16, uv);
+        else coarse_setup(a, ub, ue, uc, uv);
+      }
       const double bb_l = total(pa);
       if (bb_l == 0) {  // b = 0: x = 0 exactly
 #pragma omp for schedule(static)
@@ -320,7 +332,8 @@ class OwnCg : public PressureSolver {
   // in aggregate c), lower envelope stored by rows (row c: columns fenv_[c] .. c at eoff_[c]),
   // factorised in place (Cholesky; the envelope holds all fill). gstart_/grows_: the unknowns
   // of each aggregate in ascending order.
-  void coarse_setup(const PpeMatrix& a, const std::uint32_t* ub, const std::uint32_t* ue, const std::uint32_t* uc,
+  template <class Col>
+  void coarse_setup(const PpeMatrix& a, const std::uint32_t* ub, const std::uint32_t* ue, const Col* uc,
                     const float* uv);
   void envelope_solve(double* b) const;
   std::vector<std::uint32_t> gstart_, grows_, fenv_;
@@ -333,8 +346,9 @@ class OwnCg : public PressureSolver {
 };
 
 // Called by all threads of the solve's parallel region, after the upper triangle is extracted.
-void OwnCg::coarse_setup(const PpeMatrix& a, const std::uint32_t* ub, const std::uint32_t* ue,
-                         const std::uint32_t* uc, const float* uv) {
+template <class Col>
+void OwnCg::coarse_setup(const PpeMatrix& a, const std::uint32_t* ub, const std::uint32_t* ue, const Col* uc,
+                         const float* uv) {
   const std::size_t n = a.n, nc = a.n_groups;
   const std::uint32_t* grp = a.group.data();
 #pragma omp single
@@ -437,6 +451,7 @@ class EigenIcCg : public PressureSolver {
     SolveStats st;
     const Eigen::Index n = Eigen::Index(a.n);
     if (n == 0) return st.converged = true, st;
+    if (!a.has_rows()) throw std::invalid_argument("PPE solver: the matrix has no full rows");
     trip_.clear();
     trip_.reserve(a.nonzeros());
     for (Eigen::Index i = 0; i < n; ++i) {
