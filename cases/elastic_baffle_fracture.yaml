@@ -17,7 +17,13 @@
 # validation/run_coupling.sh baffle_fracture runs dp 6 mm with the paper's dx 1.5 mm (15 min
 # on one shared core): damage from 0.2200 s, 3 bonds, no detachment (the fluid at dp 6 mm
 # loads the baffle too little), no fluid inside; at dp 6 mm use dt 2.5e-4 s past 0.3 s (5e-4 s
-# blew up in the splash after 0.32 s). docs/validation.md, "Coupling".
+# blew up in the splash after 0.32 s). baffle_fracture_dp4 (dp 4 mm, dt 2.5e-4 s, dx 1.5 mm,
+# 18 min CPU to 0.31 s): the tip follows the four elastic references up to the damage, which
+# starts at 0.1825 s; the crack runs through the root at 0.20-0.22 s, the baffle is detached in
+# the frame of 0.23 s, swept downstream along the floor and within its contact radius of it in
+# the frame of 0.30 s (the paper: 0.301 s); no fluid inside. At 0.309 s the run stopped: the
+# baffle's far end shattered on the floor (0.6 MPa on its MPS particles, fragments at 20 m/s)
+# and one of its MPS particles left the domain. docs/validation.md, "Coupling".
 name: elastic_baffle_fracture
 description: Dam break breaking an elastic baffle (MPS-PD, Table 9, s0 = 0.127)
 domain: {min: [-0.05, -0.05, -0.05], max: [0.64, 0.11, 0.5]}

@@ -9,11 +9,12 @@
 # 1 and 1.5, r_ei), gate_ptop_dt2 gate_kfbi1_dt2 (half the fluid step), gate_dry25
 # gate_dry25_plain gate_dry25_swing gate_dry15 gate_dry15_plain gate_dry125 (the gate's PD
 # cantilever alone, dx 2.5, 1.667, 1.25 mm),
-# baffle_fracture, elastic_baffle, pc020_on ... pc060_on, pc020_off ... pc060_off (pre-cracked
-# plate, L_PC = 0.02-0.06 m in mm, DEM contact on/off; pc040_off_p etc.: perturbed PD lattice)
+# baffle_fracture, baffle_fracture_dp4 (fluid dp 4 mm), elastic_baffle, pc020_on ... pc060_on,
+# pc020_off ... pc060_off (pre-cracked plate, L_PC = 0.02-0.06 m in mm, DEM contact on/off;
+# pc040_off_p etc.: perturbed PD lattice)
 # (default: all but hp_kfbi and hp_kfbi15, the two longest, the gate study's gate_* runs
-# (40 min each on a loaded machine), and the pre-cracked plate's L_PC 0.03, 0.05 and
-# contact-off 0.02, 0.06).
+# (40 min each on a loaded machine), baffle_fracture_dp4 (an hour), and the pre-cracked
+# plate's L_PC 0.03, 0.05 and contact-off 0.02, 0.06).
 # A run that already completed in OUT_DIR is reused (FORCE=1 reruns it). Extra
 # `mpspd run` options for every case: MPSPD_ARGS. HP_END sets the hydrostatic runs' end
 # time (default 0.15 s; the paper runs 4 s), GATE_END the gate runs' (default 0.2 s; the
@@ -121,6 +122,14 @@ for c in $CASES; do
             --set structures.0.spacing=1.5e-3 --set "structures.0.origin=[0.001,-0.0005,0]" \
             --set time.dt=5e-4 --set structures.0.time_step=2.5e-5 --set time.end="${BAFFLE_END:-0.36}" \
             --set output.interval=0.01 ;;
+    # the same at fluid dp = 4 mm (15 particles across the tank; four MPS layers in the baffle at
+    # x = 0.286-0.298 m, the outer two on its faces: at 6 mm the upstream layer is 5 mm behind its
+    # face; 40 515 fluid, 119 796 wall particles) with Table 9's fluid step 2.5e-4 s (at dp 6 mm
+    # 5e-4 s blew up in the splash after 0.32 s), 10 PD sub-steps, to 0.4 s, checkpoints every 0.02 s
+    baffle_fracture_dp4) run baffle_fracture_dp4 elastic_baffle_fracture --set fluid.spacing=0.004 \
+            --set structures.0.spacing=1.5e-3 --set "structures.0.origin=[0.001,-0.0005,0]" \
+            --set time.dt=2.5e-4 --set structures.0.time_step=2.5e-5 --set time.end="${BAFFLE_END:-0.4}" \
+            --set output.interval=0.01 --set output.checkpoint_interval=0.02 ;;
     # elastic baffle (s0 = 1) at the default case's resolution (dp 7.5 mm, dx 4 mm, 3 PD
     # particles through the thickness, lattice centred in it), Table 9's fluid step 2.5e-4 s
     # (at 5e-4 s the fluid blew up after 0.36 s: docs/validation.md), to 0.45 s: the

@@ -21,6 +21,7 @@ import numpy as np  # noqa: E402
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import bond_stretch  # noqa: E402
 import crack_length  # noqa: E402
+import detachment  # noqa: E402
 import vtu_tools  # noqa: E402
 
 
@@ -490,6 +491,19 @@ def baffle(out, root, rows, figdir, name, label, s0=None):
                          note="first frame in which a particle from more than 1 cm above the floor is within its contact "
                               "radius (dx/2) of the floor or a wall; lowest such particle at the end z = %.4f m; "
                               "lowest P2_uy %.4f m (lying flat: %.4f m)" % (zlow, p2.min(), lying)))
+    if s0 is not None and vtu_tools.frames(run, "baffle"):
+        det = detachment.history(run, "baffle")
+        k = next((n for n, r in enumerate(det) if r[1]), None)
+        rows.append(dict(case=label, what="baffle detached from the clamp (s)",
+                         value="%.2f" % det[k][0] if k is not None else "not detected by t = %.3f s" % det[-1][0],
+                         ref="before 0.301 (paper: detaches, then hits the floor)", err="-", tol="-", ok="-",
+                         note="validation/coupling/detachment.py: first frame in which no bond that may be intact "
+                              "(stretch <= s0, both particles' damage < 1) joins the clamped particles to the top of the "
+                              "baffle; a broken bond pressed shut counts as intact, so a crack closed under compression "
+                              "is not seen; %s" % ("last attached frame %.2f s, then %d particles on the clamp, %d in the "
+                                                   "top's piece" % (det[k - 1][0] if k else float("nan"), det[k][2], det[k][3])
+                                                   if k is not None else "%d particles joined to the clamp in the last "
+                                                   "frame" % det[-1][2])))
     nplot = 3 if hist else 2
     fig, axs = plt.subplots(1, nplot, figsize=(5 * nplot, 3.5))
     axs[0].plot(t, d["tip_ux"] * 1e3, "b-", label="MPS-PD, tip_ux (probe A)")
@@ -753,6 +767,7 @@ def main():
     gate_dry(out, rows)
     gate_swing(out, rows)
     baffle(out, root, rows, figdir, "baffle_fracture", "baffle with fracture", s0=0.127)
+    baffle(out, root, rows, figdir, "baffle_fracture_dp4", "baffle with fracture, dp 4 mm", s0=0.127)
     baffle(out, root, rows, figdir, "default", "default case (coarse baffle)")
     elastic_baffle(out, root, rows, figdir)
     precracked(out, rows, figdir)
