@@ -23,7 +23,9 @@
 # the frame of 0.23 s, swept downstream along the floor and within its contact radius of it in
 # the frame of 0.30 s (the paper: 0.301 s); no fluid inside. At 0.309 s the run stopped: the
 # baffle's far end shattered on the floor (0.6 MPa on its MPS particles, fragments at 20 m/s)
-# and one of its MPS particles left the domain. docs/validation.md, "Coupling".
+# and one of its MPS particles left the domain; with Table 9's PD step 5e-6 s
+# (baffle_fracture_dp4_pd5) the same up to then and a stop at 0.310 s: the pressure on the
+# baffle's MPS particles blows up before any PD particle is fast. docs/validation.md, "Coupling".
 name: elastic_baffle_fracture
 description: Dam break breaking an elastic baffle (MPS-PD, Table 9, s0 = 0.127)
 domain: {min: [-0.05, -0.05, -0.05], max: [0.64, 0.11, 0.5]}

@@ -9,11 +9,11 @@
 # 1 and 1.5, r_ei), gate_ptop_dt2 gate_kfbi1_dt2 (half the fluid step), gate_dry25
 # gate_dry25_plain gate_dry25_swing gate_dry15 gate_dry15_plain gate_dry125 (the gate's PD
 # cantilever alone, dx 2.5, 1.667, 1.25 mm),
-# baffle_fracture, baffle_fracture_dp4 (fluid dp 4 mm), elastic_baffle, pc020_on ... pc060_on,
+# baffle_fracture, baffle_fracture_dp4 (fluid dp 4 mm; _pd5: PD step 5e-6 s), elastic_baffle, pc020_on ... pc060_on,
 # pc020_off ... pc060_off (pre-cracked plate, L_PC = 0.02-0.06 m in mm, DEM contact on/off;
 # pc040_off_p etc.: perturbed PD lattice)
 # (default: all but hp_kfbi and hp_kfbi15, the two longest, the gate study's gate_* runs
-# (40 min each on a loaded machine), baffle_fracture_dp4 (an hour), and the pre-cracked
+# (40 min each on a loaded machine), baffle_fracture_dp4* (half an hour each), and the pre-cracked
 # plate's L_PC 0.03, 0.05 and contact-off 0.02, 0.06).
 # A run that already completed in OUT_DIR is reused (FORCE=1 reruns it). Extra
 # `mpspd run` options for every case: MPSPD_ARGS. HP_END sets the hydrostatic runs' end
@@ -130,6 +130,12 @@ for c in $CASES; do
             --set structures.0.spacing=1.5e-3 --set "structures.0.origin=[0.001,-0.0005,0]" \
             --set time.dt=2.5e-4 --set structures.0.time_step=2.5e-5 --set time.end="${BAFFLE_END:-0.4}" \
             --set output.interval=0.01 --set output.checkpoint_interval=0.02 ;;
+    # the same with Table 9's PD step 5e-6 s (50 sub-steps; at 2.5e-5 s the run warns that a
+    # contact is resolved with about 10 steps), checkpoints every 0.01 s
+    baffle_fracture_dp4_pd5) run baffle_fracture_dp4_pd5 elastic_baffle_fracture --set fluid.spacing=0.004 \
+            --set structures.0.spacing=1.5e-3 --set "structures.0.origin=[0.001,-0.0005,0]" \
+            --set time.dt=2.5e-4 --set structures.0.time_step=5e-6 --set time.end="${BAFFLE_END:-0.4}" \
+            --set output.interval=0.01 --set output.checkpoint_interval=0.01 ;;
     # elastic baffle (s0 = 1) at the default case's resolution (dp 7.5 mm, dx 4 mm, 3 PD
     # particles through the thickness, lattice centred in it), Table 9's fluid step 2.5e-4 s
     # (at 5e-4 s the fluid blew up after 0.36 s: docs/validation.md), to 0.45 s: the
