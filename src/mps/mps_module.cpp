@@ -22,6 +22,7 @@ MpsParams read_mps_params(const ConfigNode& f, const GlobalSettings& g) {
   if (auto c = f.find("collision")) {
     p.collision_distance = c->get<double>("distance", 0.5);
     p.restitution = c->get<double>("restitution", 0.2);
+    p.collide_before_pressure = c->get<bool>("before_pressure", true);
     if (p.collision_distance < 0 || p.collision_distance >= 1) c->fail_key("distance", "must lie in [0, 1) (in dp)");
   }
   p.difference_gradient = f.choice("gradient", {"sum", "difference"}, "sum") == "difference";

@@ -559,6 +559,10 @@ void MpsSolver::step(double dt, PhaseTimers& timers) {
     }
   }
   ensure_lists(timers);  // and at r*
+  if (prm_.collision_distance > 0 && prm_.collide_before_pressure) {
+    auto timer = timers.scope("mps.collision");
+    if (collide_predicted(dt)) ensure_lists(timers);  // r* moved: the Verlet check again
+  }
   const std::size_t nr = rows_.size();
   {
     auto s = timers.scope("mps.pnd_surface");
@@ -776,6 +780,51 @@ void MpsSolver::collide(double dt) {
     }
   }
   tot_.collisions += std::int64_t(hits);
+}
+
+// The collision model on the predicted state (u*, r*), before the pressure (Koshizuka's order:
+// explicit step, collisions, pressure). A pair that the predictor brought inside the collision
+// distance while approaching would otherwise enter the PPE with a divergence source of order
+// v/r at r << dp, and the p_i + p_j gradient, whose weight w/r grows as r falls, answers it
+// with a kick many times the approach speed when the pair has only p = 0 (surface) particles
+// around it (docs/mps.md, "Spray pairs inside the collision distance"). Same rule as collide():
+// Jacobi sweep over the short view of the wide lists (valid at r*), walls infinitely heavy.
+// Returns whether any particle moved.
+bool MpsSolver::collide_predicted(double dt) {
+  const std::size_t nf = c_.n_fluid;
+  const double rc = prm_.collision_distance * prm_.dp, rc2 = rc * rc, e = prm_.restitution;
+  const double *X = c_.x.data(), *Y = c_.y.data(), *Z = c_.z.data();
+  const double *U = c_.u.data(), *V = c_.v.data(), *W = c_.w.data();
+  gx_.resize(nf), gy_.resize(nf), gz_.resize(nf);  // the corrections (the gradient's buffers, free here)
+  std::uint64_t hits = 0;
+#pragma omp parallel for schedule(static) reduction(+ : hits)
+  for (std::int64_t i = 0; i < std::int64_t(nf); ++i) {
+    double du = 0, dv = 0, dw = 0;
+    for (std::uint32_t q = sr_.start[i]; q < sr_.start[i + 1]; ++q) {
+      const std::uint32_t j = sr_.index[q];
+      const double dx = X[j] - X[i], dy = Y[j] - Y[i], dz = Z[j] - Z[i];
+      const double r2 = dx * dx + dy * dy + dz * dz;
+      if (r2 >= rc2 || r2 == 0.0) continue;
+      const double r = std::sqrt(r2);
+      const double nx = dx / r, ny = dy / r, nz = dz / r;
+      const double vn = (U[i] - U[j]) * nx + (V[i] - V[j]) * ny + (W[i] - W[j]) * nz;
+      if (vn <= 0) continue;  // separating
+      const double m = (j < nf ? 0.5 : 1.0) * (1 + e) * vn;
+      du -= m * nx, dv -= m * ny, dw -= m * nz;
+      ++hits;
+    }
+    gx_[i] = du, gy_[i] = dv, gz_[i] = dw;
+  }
+  if (!hits) return false;
+#pragma omp parallel for schedule(static)
+  for (std::int64_t i = 0; i < std::int64_t(nf); ++i) {
+    if (gx_[i] == 0 && gy_[i] == 0 && gz_[i] == 0) continue;
+    us_[i] += gx_[i], vs_[i] += gy_[i], ws_[i] += gz_[i];
+    c_.u[i] = us_[i], c_.v[i] = vs_[i], c_.w[i] = ws_[i];
+    c_.x[i] += dt * gx_[i], c_.y[i] += dt * gy_[i], c_.z[i] += dt * gz_[i];
+  }
+  tot_.collisions += std::int64_t(hits);
+  return true;
 }
 
 void MpsSolver::remove_escaped() {

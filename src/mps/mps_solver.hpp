@@ -41,6 +41,7 @@ struct MpsParams {
   bool wall_wall_coupling = true;       // wall-wall pairs in the PPE Laplacian
   double collision_distance = 0.5;      // in dp; 0 = no collision model
   double restitution = 0.2;
+  bool collide_before_pressure = true;  // the collision model also on (u*, r*), before the PPE
   bool extrapolate_wall_pressure = false;  // walls and dummies: Adami extrapolation from the fluid
   bool stop_on_nonconvergence = false;
   Vec3 gravity{0, 0, -9.81};
@@ -114,6 +115,7 @@ class MpsSolver {
   void scatter_pressure(const std::vector<double>& x);
   void remove_escaped();
   void collide(double dt);
+  bool collide_predicted(double dt);
 
   MpsParams prm_;
   LatticeConstants kp_, kl_;
