@@ -67,6 +67,7 @@ void MpsSolver::add_walls(const std::vector<Vec3>& pts, const std::vector<int>& 
 
 void MpsSolver::initialize() {
   lists_valid_ = wall_lists_valid_ = ww_built_ = ww_partial_ = false;
+  narrow_reusable_ = false;
   // Search box: the domain and everything in it; points outside fall in border cells.
   box_ = prm_.domain;
   for (const ParticleSet* s : {&fluid_, &walls_})
@@ -497,6 +498,12 @@ void MpsSolver::short_range_pass(double dt) {
   for (std::int64_t k = 0; k < std::int64_t(nr); ++k)
     std::copy(ncol + sr_.start[k], ncol + sr_.start[k] + (narrow_.start[k + 1] - narrow_.start[k]),
               narrow_.index.begin() + narrow_.start[k]);
+  if (prm_.collision_distance > 0 && prm_.collide_before_pressure) {
+    const std::size_t n = c_.size();
+    nref_x_.resize(n), nref_y_.resize(n), nref_z_.resize(n);
+    std::copy(X, X + n, nref_x_.begin()), std::copy(Y, Y + n, nref_y_.begin()), std::copy(Z, Z + n, nref_z_.begin());
+    narrow_reusable_ = true;
+  }
 }
 
 // The PPE matrix from the candidates of short_range_pass: row u is row k = row_of_unknown_[u]
@@ -594,6 +601,7 @@ void MpsSolver::step(double dt, PhaseTimers& timers) {
     sort_grid_.build(fluid_.x(), fluid_.y(), fluid_.z(), fluid_.size(), 0.5 * r_lap, box_);
     fluid_.permute(sort_grid_.sorted());
     permute_lists(sort_grid_.sorted());
+    narrow_reusable_ = false;
   }
   gather();
   const std::size_t nf = c_.n_fluid;
@@ -855,12 +863,27 @@ bool MpsSolver::collide_predicted(double dt) {
   const double *X = c_.x.data(), *Y = c_.y.data(), *Z = c_.z.data();
   const double *U = c_.u.data(), *V = c_.v.data(), *W = c_.w.data();
   gx_.resize(nf), gy_.resize(nf), gz_.resize(nf);  // the corrections (the gradient's buffers, free here)
+  // The last step's short lists (every pair closer than r_pnd at its r*) hold every pair now
+  // closer than rc if no point has moved more than (r_pnd - rc) / 2 since: a tenth of the wide
+  // view's entries. Otherwise (a sort, a removal, a fast point) the wide view, valid at r*.
+  const std::size_t n = c_.size();
+  bool reuse = narrow_reusable_ && nref_x_.size() == n && narrow_.queries() >= nf;
+  if (reuse) {
+    double d2 = 0;
+#pragma omp parallel for schedule(static) reduction(max : d2)
+    for (std::int64_t i = 0; i < std::int64_t(n); ++i) {
+      const double dx = X[i] - nref_x_[i], dy = Y[i] - nref_y_[i], dz = Z[i] - nref_z_[i];
+      d2 = std::max(d2, dx * dx + dy * dy + dz * dz);
+    }
+    reuse = rc + 2 * std::sqrt(d2) <= 0.99 * kp_.re;  // a margin for the rounding of r2 < r_pnd^2
+  }
+  const NeighborList& list = reuse ? narrow_ : sr_;
   std::uint64_t hits = 0;
 #pragma omp parallel for schedule(static) reduction(+ : hits)
   for (std::int64_t i = 0; i < std::int64_t(nf); ++i) {
     double du = 0, dv = 0, dw = 0;
-    for (std::uint32_t q = sr_.start[i]; q < sr_.start[i + 1]; ++q) {
-      const std::uint32_t j = sr_.index[q];
+    for (std::uint32_t q = list.start[i]; q < list.start[i + 1]; ++q) {
+      const std::uint32_t j = list.index[q];
       const double dx = X[j] - X[i], dy = Y[j] - Y[i], dz = Z[j] - Z[i];
       const double r2 = dx * dx + dy * dy + dz * dz;
       if (r2 >= rc2 || r2 == 0.0) continue;
@@ -902,9 +925,16 @@ void MpsSolver::remove_escaped() {
                                fluid_.id()[first], p.x, p.y, p.z));
   }
   std::vector<std::uint8_t> keep(nf);
-  for (std::size_t i = 0; i < nf; ++i) keep[i] = d.contains(fluid_.position(i));
+  const double *u = fluid_.real(f_vel_, 0), *v = fluid_.real(f_vel_, 1), *w = fluid_.real(f_vel_, 2);
+  double v2 = 0;  // the kinetic energy that leaves with them still counts for the energy guard
+  for (std::size_t i = 0; i < nf; ++i) {
+    keep[i] = d.contains(fluid_.position(i));
+    if (!keep[i]) v2 += u[i] * u[i] + v[i] * v[i] + w[i] * w[i];
+  }
+  removed_kinetic_ += 0.5 * particle_mass() * v2;
   fluid_.compact(keep);
   lists_valid_ = false;
+  narrow_reusable_ = false;
   tot_.removed += std::int64_t(out);
   log_info("MPS: removed {} fluid particle(s) that left the domain ({} in all)", out, tot_.removed);
 }
@@ -958,13 +988,17 @@ void MpsSolver::check_energy(double time, double supplied) {
   if (prm_.energy_guard <= 0) return;
   if (energy_cap_ < 0) {
     energy_cap_ = available_energy();
+    removed_kinetic_ = 0;
     return;
   }
-  const double ke = kinetic_energy();
+  // Particles removed at the domain's edge took their kinetic energy with them: a blow-up that
+  // throws particles out within a step or two would otherwise never show in the fluid's energy.
+  const double ke = kinetic_energy() + removed_kinetic_;
   const double cap = prm_.energy_guard * (energy_cap_ + std::max(supplied, 0.0));
   if (ke > cap)
     throw RunError(fmt::format(
-        "MPS: the run went unstable at t = {:.6g} s: the fluid's kinetic energy {:.6g} J exceeds the {:.6g} J it "
+        "MPS: the run went unstable at t = {:.6g} s: the fluid's kinetic energy {:.6g} J (with that of the particles "
+        "removed at the domain's edge) exceeds the {:.6g} J it "
         "could at most have (energy_guard {:g} x (its kinetic and potential energy above the domain's floor when "
         "the run started, {:.6g} J, plus {:.6g} J other bodies could have given it)); a smaller time step or a "
         "finer structure step usually helps; `fluid.energy_guard: 0` switches the check off",

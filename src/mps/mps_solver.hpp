@@ -134,6 +134,7 @@ class MpsSolver {
   Aabb box_;
   MpsTotals tot_;
   double energy_cap_ = -1;  // available energy when the guard was armed; < 0: not armed
+  double removed_kinetic_ = 0;  // kinetic energy of the particles removed since the guard was armed
 
   // Step buffers (grow to a high-water mark).
   Cloud c_;
@@ -150,6 +151,11 @@ class MpsSolver {
   // Per step, per cloud point: a dry wall particle (no fluid within the Laplacian support) is
   // a Neumann neighbour in the PPE, not p = 0 (docs/mps.md, "Walls").
   std::vector<std::uint8_t> neumann_;
+  // Cloud positions when narrow_ was built (the last step's r*), and whether narrow_'s indices
+  // still name the same points (no sort, removal or re-initialisation since): collide_predicted
+  // then reads narrow_ instead of the wide view while no point has moved too far.
+  std::vector<double> nref_x_, nref_y_, nref_z_;
+  bool narrow_reusable_ = false;
   std::vector<std::uint32_t> narrow_tmp_, ppe_end_;  // per row of wide_: narrow and PPE candidates
   // Per row of wide_: the first PPE candidate above the row's point (rows sorted), and the
   // row's slot in the upper-triangle form of the matrix, ucol/uval[upper_off_[k], ..[k + 1]).

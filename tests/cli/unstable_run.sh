@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # A run that blows up stops with a message and keeps its last good state, even when the
 # particles it throws out are removed (`escape: remove`) and so never trip the domain check.
-# A 0.1 x 0.2 x 0.2 m column at dp 0.02 with dt 0.01 s (Courant number about 5 by t = 0.05 s)
+# A 0.1 x 0.2 x 0.2 m column at dp 0.02 with dt 0.03 s (Courant number above 5 once it moves)
 # throws water out within a few steps; the same case at dt 0.001 s runs through.
 # usage: unstable_run.sh MPSPD SOURCE_DIR
 set -u
@@ -11,7 +11,7 @@ trap 'rm -rf "$tmp"' EXIT
 cat >"$tmp/blow.yaml" <<'YAML'
 name: blowup
 domain: {min: [-0.1, -0.1, -0.1], max: [0.5, 0.3, 0.5]}
-time: {end: 0.2, dt: 0.01}
+time: {end: 0.2, dt: 0.03}
 output: {interval: 0.05}
 fluid:
   spacing: 0.02
@@ -28,13 +28,17 @@ if [ "$rc" -eq 0 ] || ! grep -qF "the run went unstable" <<<"$out" || [ ! -s "$t
 else
   echo "ok   large step stops: $(grep -o 'went unstable at t = [0-9.]* s' <<<"$out")"
 fi
-# The last good state (t = 0.05 s) restarts: a smaller step continues from it, and a shorter
-# frame interval takes effect at once (a frame at 0.06 s, not only from the planned 0.1 s on).
+# The last good state (the last frame, at T) restarts: a smaller step continues from it, and a
+# shorter frame interval takes effect at once (frames within (T, T + 0.05), the old interval).
+T=$(grep -o 'the last good state (t = [0-9.e-]*' <<<"$out" | grep -o '[0-9.e-]*$')
 out=$("$mpspd" run "$tmp/blow.yaml" -o "$tmp/big" -j 1 --quiet --set time.dt=0.001 --set output.interval=0.01 \
   --restart "$tmp/big/last_good.chk" 2>&1)
 rc=$?
-if [ "$rc" -ne 0 ] || ! grep -q 'timestep="0.06' "$tmp/big/fluid.pvd"; then
-  echo "FAIL restart from last_good.chk with dt 0.001: exit $rc, frames:"; grep -o 'timestep="[^"]*"' "$tmp/big/fluid.pvd" | tr '\n' ' '
+early=$(grep -o 'timestep="[^"]*"' "$tmp/big/fluid.pvd" | grep -o '[0-9.e-]*' |
+  awk -v t="${T:-0}" '$1 > t + 1e-9 && $1 < t + 0.05 - 1e-9' | wc -l)
+if [ "$rc" -ne 0 ] || [ -z "$T" ] || [ "$early" -lt 3 ]; then
+  echo "FAIL restart from last_good.chk (t = $T) with dt 0.001: exit $rc, $early frames before t + 0.05:"
+  grep -o 'timestep="[^"]*"' "$tmp/big/fluid.pvd" | tr '\n' ' '
   echo "$out" | sed 's/^/    /'; fails=$((fails + 1))
 else
   echo "ok   restart from the last good state with a smaller step completes, frames every 0.01 s at once"
