@@ -34,6 +34,28 @@ void sort_nearly_sorted(std::uint32_t* b, std::uint32_t* e) {
     *q = v;
   }
 }
+// The collision rule for fluid point i over row i of `list` (a Jacobi sweep: reads only the
+// cloud): each approaching pair closer than sqrt(rc2) loses (1 + e) times the approaching part
+// of its relative velocity, half to each of two fluid particles, all of it to the fluid against
+// a wall. Adds the change of i's velocity to du, dv, dw; returns the number of such pairs.
+std::uint32_t collision_change(const Cloud& c, const NeighborList& list, std::size_t i, std::size_t nf, double rc2,
+                               double e, double& du, double& dv, double& dw) {
+  std::uint32_t hits = 0;
+  for (std::uint32_t q = list.start[i]; q < list.start[i + 1]; ++q) {
+    const std::uint32_t j = list.index[q];
+    const double dx = c.x[j] - c.x[i], dy = c.y[j] - c.y[i], dz = c.z[j] - c.z[i];
+    const double r2 = dx * dx + dy * dy + dz * dz;
+    if (r2 >= rc2 || r2 == 0.0) continue;
+    const double r = std::sqrt(r2);
+    const double nx = dx / r, ny = dy / r, nz = dz / r;
+    const double vn = (c.u[i] - c.u[j]) * nx + (c.v[i] - c.v[j]) * ny + (c.w[i] - c.w[j]) * nz;
+    if (vn <= 0) continue;  // separating
+    const double m = (j < nf ? 0.5 : 1.0) * (1 + e) * vn;
+    du -= m * nx, dv -= m * ny, dw -= m * nz;
+    ++hits;
+  }
+  return hits;
+}
 }  // namespace
 
 MpsSolver::MpsSolver(const MpsParams& p) : prm_(p) {
@@ -826,21 +848,7 @@ void MpsSolver::collide(double dt) {
 #pragma omp parallel for schedule(static) reduction(+ : hits)
   for (std::int64_t i = 0; i < std::int64_t(nf); ++i) {
     double du = 0, dv = 0, dw = 0;
-    for (std::uint32_t k = narrow_.start[i]; k < narrow_.start[i + 1]; ++k) {
-      const std::uint32_t j = narrow_.index[k];
-      const double dx = c_.x[j] - c_.x[i], dy = c_.y[j] - c_.y[i], dz = c_.z[j] - c_.z[i];
-      const double r2 = dx * dx + dy * dy + dz * dz;
-      if (r2 >= rc2 || r2 == 0.0) continue;
-      const double r = std::sqrt(r2);
-      const double nx = dx / r, ny = dy / r, nz = dz / r;
-      const double vn = (c_.u[i] - c_.u[j]) * nx + (c_.v[i] - c_.v[j]) * ny + (c_.w[i] - c_.w[j]) * nz;
-      if (vn <= 0) continue;  // separating
-      // Equal masses: each takes half the change; against a wall the fluid takes all.
-      const double share = j < nf ? 0.5 : 1.0;
-      const double m = share * (1 + e) * vn;
-      du -= m * nx, dv -= m * ny, dw -= m * nz;
-      ++hits;
-    }
+    hits += collision_change(c_, narrow_, std::size_t(i), nf, rc2, e, du, dv, dw);
     if (du != 0 || dv != 0 || dw != 0) {
       fu[i] += du, fv[i] += dv, fw[i] += dw;
       x[i] += dt * du, y[i] += dt * dv, z[i] += dt * dw;
@@ -861,7 +869,6 @@ bool MpsSolver::collide_predicted(double dt) {
   const std::size_t nf = c_.n_fluid;
   const double rc = prm_.collision_distance * prm_.dp, rc2 = rc * rc, e = prm_.restitution;
   const double *X = c_.x.data(), *Y = c_.y.data(), *Z = c_.z.data();
-  const double *U = c_.u.data(), *V = c_.v.data(), *W = c_.w.data();
   gx_.resize(nf), gy_.resize(nf), gz_.resize(nf);  // the corrections (the gradient's buffers, free here)
   // The last step's short lists (every pair closer than r_pnd at its r*) hold every pair now
   // closer than rc if no point has moved more than (r_pnd - rc) / 2 since: a tenth of the wide
@@ -882,19 +889,7 @@ bool MpsSolver::collide_predicted(double dt) {
 #pragma omp parallel for schedule(static) reduction(+ : hits)
   for (std::int64_t i = 0; i < std::int64_t(nf); ++i) {
     double du = 0, dv = 0, dw = 0;
-    for (std::uint32_t q = list.start[i]; q < list.start[i + 1]; ++q) {
-      const std::uint32_t j = list.index[q];
-      const double dx = X[j] - X[i], dy = Y[j] - Y[i], dz = Z[j] - Z[i];
-      const double r2 = dx * dx + dy * dy + dz * dz;
-      if (r2 >= rc2 || r2 == 0.0) continue;
-      const double r = std::sqrt(r2);
-      const double nx = dx / r, ny = dy / r, nz = dz / r;
-      const double vn = (U[i] - U[j]) * nx + (V[i] - V[j]) * ny + (W[i] - W[j]) * nz;
-      if (vn <= 0) continue;  // separating
-      const double m = (j < nf ? 0.5 : 1.0) * (1 + e) * vn;
-      du -= m * nx, dv -= m * ny, dw -= m * nz;
-      ++hits;
-    }
+    hits += collision_change(c_, list, std::size_t(i), nf, rc2, e, du, dv, dw);
     gx_[i] = du, gy_[i] = dv, gz_[i] = dw;
   }
   if (!hits) return false;
