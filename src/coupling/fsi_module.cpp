@@ -613,11 +613,7 @@ class FsiModule : public Module {
   double structure_available_energy() const {
     const pd::EnergyTotals e = pd_.energies();
     const Vec3 g = fluid_->params().gravity;
-    const Aabb& d = fluid_->params().domain;
-    double phi_min = std::numeric_limits<double>::infinity();
-    for (int c = 0; c < 8; ++c)
-      phi_min = std::min(phi_min, -dot(g, Vec3{(c & 1) ? d.hi.x : d.lo.x, (c & 2) ? d.hi.y : d.lo.y,
-                                              (c & 4) ? d.hi.z : d.lo.z}));
+    const double phi_min = fluid_->lowest_potential();
     double potential = 0;
     for (const auto& b : pd_.bodies()) {
       const ParticleSet& s = b.particles();

@@ -967,16 +967,18 @@ double MpsSolver::potential_energy() const {
 
 namespace mpspd::mps {
 
-double MpsSolver::available_energy() const {
-  // The lowest potential any fluid particle can reach: the domain's lowest corner along gravity
-  // (the tank floor lies inside the domain, so this bound is a little generous, never too tight).
+double MpsSolver::lowest_potential() const {
   double phi_min = std::numeric_limits<double>::infinity();
   const Aabb& d = prm_.domain;
   for (int c = 0; c < 8; ++c) {
     const Vec3 corner{(c & 1) ? d.hi.x : d.lo.x, (c & 2) ? d.hi.y : d.lo.y, (c & 4) ? d.hi.z : d.lo.z};
     phi_min = std::min(phi_min, -dot(prm_.gravity, corner));
   }
-  return kinetic_energy() + potential_energy() - particle_mass() * double(fluid_.size()) * phi_min;
+  return phi_min;
+}
+
+double MpsSolver::available_energy() const {
+  return kinetic_energy() + potential_energy() - particle_mass() * double(fluid_.size()) * lowest_potential();
 }
 
 void MpsSolver::check_energy(double time, double supplied) {

@@ -105,6 +105,9 @@ class MpsSolver {
   /// The most kinetic energy the fluid can have from now on without work done on it: its kinetic
   /// energy plus its potential energy above the domain's lowest point along gravity.
   double available_energy() const;
+  /// The lowest potential per unit mass (-g . x) any particle can reach: the domain's lowest
+  /// corner along gravity (the tank floor lies inside the domain: a little generous, never tight).
+  double lowest_potential() const;
   /// Stops the run (RunError) when the fluid's kinetic energy exceeds `energy_guard` times the
   /// energy available to it when the guard was armed (the first call after construction or a
   /// restart) plus `supplied`, what other bodies could have given it (a coupled structure's energy).
