@@ -573,7 +573,8 @@ void MpsSolver::short_range_pass(double dt) {
   if (prm_.collision_distance > 0 && prm_.collide_before_pressure) {
     const std::size_t n = c_.size();
     nref_x_.resize(n), nref_y_.resize(n), nref_z_.resize(n);
-    std::copy(X, X + n, nref_x_.begin()), std::copy(Y, Y + n, nref_y_.begin()), std::copy(Z, Z + n, nref_z_.begin());
+#pragma omp parallel for schedule(static)
+    for (std::int64_t i = 0; i < std::int64_t(n); ++i) nref_x_[i] = X[i], nref_y_[i] = Y[i], nref_z_[i] = Z[i];
     narrow_reusable_ = true;
   }
 }
@@ -609,7 +610,7 @@ void MpsSolver::finish_ppe() {
   const std::uint8_t* neu = neumann_.data();
   constexpr std::int64_t kAhead = 4;
   bool sorted = true;
-#pragma omp parallel for schedule(static) reduction(&& : sorted)
+#pragma omp parallel for schedule(dynamic, 256) reduction(&& : sorted)
   for (std::int64_t u = 0; u < std::int64_t(n); ++u) {
     const std::uint32_t k = row_of_unknown_[u];
     // The candidates of a row are a short run far from the last row's (the lower parts and the
