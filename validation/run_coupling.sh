@@ -10,7 +10,7 @@
 # gate_kfbi1_kv gate_kfbi1_r15_kv gate_kfbi1_r3_kv gate_ptop_dt2_kv gate_dry25_swing_kv (with the case's Kelvin-Voigt damping), gate_dry25
 # gate_dry25_plain gate_dry25_swing gate_dry15 gate_dry15_plain gate_dry125 (the gate's PD
 # cantilever alone, dx 2.5, 1.667, 1.25 mm),
-# baffle_fracture, baffle_fracture_sm (step-mean velocity), baffle_fracture_dp4 (fluid dp 4 mm; _pd5: PD step 5e-6 s; _sm: step-mean velocity), elastic_baffle,
+# baffle_fracture, baffle_fracture_sm (step-mean velocity), baffle_fracture_dp4 (fluid dp 4 mm; _pd5: PD step 5e-6 s; _sm: step-mean velocity; _pd5_sm: both), elastic_baffle,
 # elastic_baffle_dp5 elastic_baffle_dp4 (fluid dp 5 and 4 mm; dp5_plain: plain LPS; _kv: Kelvin-Voigt), elastic_baffle_interp (the PD velocity on the structural particles), elastic_baffle_plain
 # elastic_baffle_plain_interp (plain LPS), elastic_baffle_g0025 elastic_baffle_plain_g0025 (gamma 0.0025),
 # baffle_dry4 baffle_dry4_plain baffle_dry2 baffle_dry2_plain (the
@@ -167,6 +167,12 @@ for c in $CASES; do
             --set structures.0.spacing=1.5e-3 --set "structures.0.origin=[0.001,-0.0005,0]" \
             --set time.dt=2.5e-4 --set structures.0.time_step=5e-6 --set time.end="${BAFFLE_END:-0.4}" \
             --set output.interval=0.01 --set output.checkpoint_interval=0.01 ;;
+    # Table 9's PD step with the step-mean velocity (at 2.5e-5 s a fragment particle of the
+    # broken end left through the floor at the contact, 0.3325 s)
+    baffle_fracture_dp4_pd5_sm) run baffle_fracture_dp4_pd5_sm elastic_baffle_fracture --set fluid.spacing=0.004 \
+            --set structures.0.spacing=1.5e-3 --set "structures.0.origin=[0.001,-0.0005,0]" \
+            --set time.dt=2.5e-4 --set structures.0.time_step=5e-6 --set time.end="${BAFFLE_END:-0.4}" \
+            --set output.interval=0.01 --set output.checkpoint_interval=0.01 --set coupling.velocity=step_mean ;;
     # elastic baffle (s0 = 1) at the default case's resolution (dp 7.5 mm, dx 4 mm, 3 PD
     # particles through the thickness, lattice centred in it), Table 9's fluid step 2.5e-4 s
     # (at 5e-4 s the fluid blew up after 0.36 s: docs/validation.md), to 0.45 s: the
