@@ -3,7 +3,10 @@
 // The solvers reach the requested tolerance, with a warm start taking fewer iterations.
 #include <gtest/gtest.h>
 
+#include <omp.h>
+
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <map>
 #include <random>
@@ -203,4 +206,51 @@ TEST(MpsPpe, UpperFormSolvesLikeTheFullRows) {
   for (const char* pre : {"sgs", "ic"}) EXPECT_TRUE(make_pressure_solver("cg", pre)->needs_full_rows()) << pre;
   std::vector<double> x(b.a.n, 0.0);
   EXPECT_THROW(make_pressure_solver("cg", "sgs")->solve(up, rhs, x, 1e-8, 100), std::invalid_argument);
+}
+
+// The two-level aggregates: one group a cell, numbered in cell order; every pair of points within
+// the reach lies inside the envelope (the lower group at or above the higher one's group_first);
+// the same groups for any thread count (the keys are computed in parallel).
+TEST(MpsPpe, GeometricGroupsAreCellsInOrderAndTheirEnvelopeHoldsEveryCoupling) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> ux(0.0, 0.6), uyz(0.0, 0.25);
+  const std::size_t n = 3000;
+  std::vector<double> x(n), y(n), z(n);
+  for (std::size_t u = 0; u < n; ++u) x[u] = ux(rng), y[u] = uyz(rng), z[u] = uyz(rng);
+  const Aabb box{{0, 0, 0}, {0.6, 0.25, 0.25}};
+  const double edge = 0.04, reach = 0.041;
+  std::vector<std::uint32_t> scratch;
+  PpeMatrix a, b;
+  const int before = omp_get_max_threads();
+  omp_set_num_threads(1);
+  geometric_groups(x.data(), y.data(), z.data(), n, box, edge, reach, scratch, a);
+  omp_set_num_threads(2);
+  geometric_groups(x.data(), y.data(), z.data(), n, box, edge, reach, scratch, b);
+  omp_set_num_threads(before);
+  EXPECT_EQ(a.group, b.group);
+  EXPECT_EQ(a.group_first, b.group_first);
+  EXPECT_EQ(a.n_groups, b.n_groups);
+  ASSERT_EQ(a.group.size(), n);
+  ASSERT_EQ(a.group_first.size(), a.n_groups);
+  // x is the longest side: the slowest index, so groups grow with the cell's x index.
+  auto cell = [&](std::size_t u) {
+    return std::array<int, 3>{int(x[u] / edge), int(y[u] / edge), int(z[u] / edge)};
+  };
+  std::map<std::array<int, 3>, std::uint32_t> group_of_cell;
+  for (std::size_t u = 0; u < n; ++u) {
+    ASSERT_LT(a.group[u], a.n_groups);
+    auto [it, fresh] = group_of_cell.emplace(cell(u), a.group[u]);
+    EXPECT_EQ(it->second, a.group[u]);  // one group a cell
+  }
+  EXPECT_EQ(group_of_cell.size(), a.n_groups);  // and one cell a group
+  std::uint32_t last = 0;
+  for (const auto& [c, g] : group_of_cell) EXPECT_GE(g, last), last = g;  // numbered in cell order
+  for (std::size_t u = 0; u < n; ++u)
+    for (std::size_t v = 0; v < n; ++v) {
+      const double dx = x[u] - x[v], dy = y[u] - y[v], dz = z[u] - z[v];
+      if (dx * dx + dy * dy + dz * dz >= reach * reach) continue;
+      const std::uint32_t hi = std::max(a.group[u], a.group[v]), lo = std::min(a.group[u], a.group[v]);
+      EXPECT_LE(a.group_first[hi], lo);
+      EXPECT_LE(a.group_first[hi], hi);
+    }
 }
