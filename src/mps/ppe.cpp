@@ -53,14 +53,6 @@ void PpeMatrix::extract_upper(bool narrow) {
   if (upper16) ucol16.assign(ucol.begin(), ucol.end()), ucol.clear();
 }
 
-namespace {
-// Per-thread scratch of geometric_groups (grown once, then reused: no allocation in the time loop).
-std::vector<std::uint32_t>& low_key_scratch() {
-  static thread_local std::vector<std::uint32_t> v;
-  return v;
-}
-}  // namespace
-
 void geometric_groups(const double* x, const double* y, const double* z, std::size_t n, const Aabb& box,
                       double edge, double reach, std::vector<std::uint32_t>& cell, PpeMatrix& a) {
   const std::array<double, 3> lo{box.lo.x, box.lo.y, box.lo.z}, hi{box.hi.x, box.hi.y, box.hi.z};
@@ -94,18 +86,8 @@ void geometric_groups(const double* x, const double* y, const double* z, std::si
   }
   cell.assign(ncell + 1, 0);
   for (std::size_t u = 0; u < n; ++u) cell[a.group[u]] = 1;
-  // Points closer than `reach` lie at most r cells apart along each axis: the lowest key a
-  // group can couple to is that of its cell shifted by r along all three axes. Set once per
-  // occupied cell, before cell[] is turned into group numbers (cell[low] is read after).
-  const std::int64_t r = std::int64_t(std::ceil(reach / edge));
-  std::vector<std::uint32_t>& low_key = low_key_scratch();
-  low_key.clear();
-  for (std::size_t key = 0; key < ncell; ++key) {
-    if (!cell[key]) continue;
-    const std::int64_t i0 = std::int64_t(key) / (d1 * d2), i1 = (std::int64_t(key) / d2) % d1, i2 = std::int64_t(key) % d2;
-    low_key.push_back(std::uint32_t(std::max<std::int64_t>(0, ((i0 - r) * d1 + (i1 - r)) * d2 + (i2 - r))));
-  }
-  // cell[key]: occupied cells before key (the group of an occupied cell).
+  // cell[key]: occupied cells before key (the group of an occupied cell); key is occupied where
+  // cell[key + 1] > cell[key].
   std::uint32_t g = 0;
   for (std::uint32_t& c : cell) {
     const std::uint32_t occupied = c;
@@ -113,7 +95,15 @@ void geometric_groups(const double* x, const double* y, const double* z, std::si
   }
   a.n_groups = g;
   a.group_first.resize(g);
-  for (std::uint32_t c = 0; c < g; ++c) a.group_first[c] = cell[low_key[c]];
+  // Points closer than `reach` lie at most r cells apart along each axis: the lowest key a
+  // group can couple to is that of its cell shifted by r along all three axes.
+  const std::int64_t r = std::int64_t(std::ceil(reach / edge));
+  for (std::size_t key = 0; key < ncell; ++key) {
+    if (cell[key + 1] == cell[key]) continue;
+    const std::int64_t k = std::int64_t(key), i0 = k / (d1 * d2), i1 = (k / d2) % d1, i2 = k % d2;
+    const std::int64_t low = std::max<std::int64_t>(0, ((i0 - r) * d1 + (i1 - r)) * d2 + (i2 - r));
+    a.group_first[cell[key]] = cell[std::size_t(low)];
+  }
 #pragma omp parallel for schedule(static)
   for (std::int64_t u = 0; u < std::int64_t(n); ++u) a.group[std::size_t(u)] = cell[a.group[std::size_t(u)]];
 }
