@@ -25,7 +25,11 @@
 # baffle's far end shattered on the floor (0.6 MPa on its MPS particles, fragments at 20 m/s)
 # and one of its MPS particles left the domain; with Table 9's PD step 5e-6 s
 # (baffle_fracture_dp4_pd5) the same up to then and a stop at 0.310 s: the pressure on the
-# baffle's MPS particles blows up before any PD particle is fast. docs/validation.md, "Coupling".
+# baffle's MPS particles blows up before any PD particle is fast. Those runs had no damping.
+# With the Kelvin-Voigt damping below, PD step 5e-6 s and coupling.velocity=step_mean
+# (baffle_fracture_dp4_pd5_sm_kv, 30 min on 2 cores to 0.449 s): damage from 0.1875 s, the
+# baffle detaches at the root and lands whole on the floor at 0.30 s (P2 -70.8 mm; lying flat
+# -74 mm) and lies there; no fluid inside. docs/validation.md, "Coupling".
 name: elastic_baffle_fracture
 description: Dam break breaking an elastic baffle (MPS-PD, Table 9, s0 = 0.127)
 domain: {min: [-0.05, -0.05, -0.05], max: [0.64, 0.11, 0.5]}
@@ -53,6 +57,13 @@ structures:
     shape: {box: {min: [0.286, 0.01, -0.012], max: [0.298, 0.05, 0.08]}}
     clamps:
       - region: {box: {min: [0.28, 0, -0.02], max: [0.31, 0.06, 0]}}
+    # Rubber's internal damping as Kelvin-Voigt bond dashpots, as the elastic gate's (damping
+    # ratio tau w / 2: 1e-4 at the baffle's bending, 0.03 at 1 kHz). Undamped, the staggered
+    # exchange pumps the PD modes faster than the fluid step's Nyquist frequency: the detached
+    # baffle gathered 0.07 J of strain energy and shattered on the floor from 0.28 s (dp 4 mm,
+    # 1647 damage by 0.33 s, then a thrown particle left the tank); with it the baffle lands
+    # whole (docs/validation.md, "Coupling"; docs/coupling.md, "Fast PD modes").
+    kelvin_voigt_time: 1.0e-5
 coupling:
   method: kfbi
   radius: 2

@@ -10,7 +10,7 @@
 # gate_kfbi1_kv gate_kfbi1_r15_kv gate_kfbi1_r3_kv gate_ptop_dt2_kv gate_dry25_swing_kv (with the case's Kelvin-Voigt damping), gate_dry25
 # gate_dry25_plain gate_dry25_swing gate_dry15 gate_dry15_plain gate_dry125 (the gate's PD
 # cantilever alone, dx 2.5, 1.667, 1.25 mm),
-# baffle_fracture, baffle_fracture_sm (step-mean velocity), baffle_fracture_dp4 (fluid dp 4 mm; _pd5: PD step 5e-6 s; _sm: step-mean velocity; _pd5_sm: both; _pd5_sm_v3: and contact stiffness for 3 m/s), elastic_baffle,
+# baffle_fracture, baffle_fracture_sm (step-mean velocity), baffle_fracture_dp4 (fluid dp 4 mm; _pd5: PD step 5e-6 s; _sm: step-mean velocity; _pd5_sm: both; _pd5_sm_v3: and contact stiffness for 3 m/s; _pd5_sm_kv: the case's Kelvin-Voigt damping, which the others turn off), elastic_baffle,
 # elastic_baffle_dp5 elastic_baffle_dp4 (fluid dp 5 and 4 mm; dp5_plain: plain LPS; _kv: Kelvin-Voigt), elastic_baffle_interp (the PD velocity on the structural particles), elastic_baffle_plain
 # elastic_baffle_plain_interp (plain LPS), elastic_baffle_g0025 elastic_baffle_plain_g0025 (gamma 0.0025),
 # baffle_dry4 baffle_dry4_plain baffle_dry2 baffle_dry2_plain (the
@@ -59,9 +59,10 @@ bf4_case() {  # name PD-step checkpoint-interval [options]: the baffle fracture 
     --set time.dt=2.5e-4 --set structures.0.time_step="$h" --set time.end="${BAFFLE_END:-0.4}" \
     --set output.interval=0.01 --set output.checkpoint_interval="$ck" "$@"
 }
-# The gate study of 2026-12-18 ran the PD gate undamped; the case now has the rubber's Kelvin-Voigt
-# damping (kelvin_voigt_time 1e-5 s, docs/coupling.md, "Fast PD modes and the staggered exchange"):
-# the study's cases keep it off to stay those runs, the *_kv cases below have it.
+# The gate study of 2026-12-18 ran the PD gate undamped, and the baffle-fracture runs up to
+# 2026-12-22 the baffle; both cases now have the rubber's Kelvin-Voigt damping (kelvin_voigt_time
+# 1e-5 s, docs/coupling.md, "Fast PD modes and the staggered exchange"): those runs keep it off to
+# stay what they were, the *_kv cases below have it.
 UNDAMPED="--set structures.0.kelvin_voigt_time=0"
 
 for c in $CASES; do
@@ -149,31 +150,34 @@ for c in $CASES; do
     baffle_fracture) run baffle_fracture elastic_baffle_fracture --set fluid.spacing=0.006 \
             --set structures.0.spacing=1.5e-3 --set "structures.0.origin=[0.001,-0.0005,0]" \
             --set time.dt=5e-4 --set structures.0.time_step=2.5e-5 --set time.end="${BAFFLE_END:-0.36}" \
-            --set output.interval=0.01 ;;
+            --set output.interval=0.01 $UNDAMPED ;;
     # the same with the structural particles' step-mean velocity (coupling.velocity, as the
     # elastic baffle's case sets it)
     baffle_fracture_sm) run baffle_fracture_sm elastic_baffle_fracture --set fluid.spacing=0.006 \
             --set structures.0.spacing=1.5e-3 --set "structures.0.origin=[0.001,-0.0005,0]" \
             --set time.dt=5e-4 --set structures.0.time_step=2.5e-5 --set time.end="${BAFFLE_END:-0.36}" \
-            --set output.interval=0.01 --set coupling.velocity=step_mean ;;
+            --set output.interval=0.01 --set coupling.velocity=step_mean $UNDAMPED ;;
     # the same at fluid dp = 4 mm (15 particles across the tank; four MPS layers in the baffle at
     # x = 0.286-0.298 m, the outer two on its faces: at 6 mm the upstream layer is 5 mm behind its
     # face; 40 515 fluid, 119 796 wall particles) with Table 9's fluid step 2.5e-4 s (at dp 6 mm
     # 5e-4 s blew up in the splash after 0.32 s), 10 PD sub-steps, to 0.4 s, checkpoints every 0.02 s
-    baffle_fracture_dp4) bf4_case baffle_fracture_dp4 2.5e-5 0.02 ;;
+    baffle_fracture_dp4) bf4_case baffle_fracture_dp4 2.5e-5 0.02 $UNDAMPED ;;
     # the same with the step-mean velocity (at the PD velocity the baffle's MPS particles' pressure
     # blows up at 0.30 s and the run stops at 0.31 s)
-    baffle_fracture_dp4_sm) bf4_case baffle_fracture_dp4_sm 2.5e-5 0.02 --set coupling.velocity=step_mean ;;
+    baffle_fracture_dp4_sm) bf4_case baffle_fracture_dp4_sm 2.5e-5 0.02 --set coupling.velocity=step_mean $UNDAMPED ;;
     # the same with Table 9's PD step 5e-6 s (50 sub-steps; at 2.5e-5 s the run warns that a
     # contact is resolved with about 10 steps), checkpoints every 0.01 s
-    baffle_fracture_dp4_pd5) bf4_case baffle_fracture_dp4_pd5 5e-6 0.01 ;;
+    baffle_fracture_dp4_pd5) bf4_case baffle_fracture_dp4_pd5 5e-6 0.01 $UNDAMPED ;;
     # Table 9's PD step with the step-mean velocity (at 2.5e-5 s a fragment particle of the
     # broken end left through the floor at the contact, 0.3325 s)
-    baffle_fracture_dp4_pd5_sm) bf4_case baffle_fracture_dp4_pd5_sm 5e-6 0.01 --set coupling.velocity=step_mean ;;
+    baffle_fracture_dp4_pd5_sm) bf4_case baffle_fracture_dp4_pd5_sm 5e-6 0.01 --set coupling.velocity=step_mean $UNDAMPED ;;
     # the same with a contact stiffness for 3 m/s impacts instead of 1 m/s (the fragments reach the
     # floor at 2-5 m/s; at 1 m/s thrown particles sank up to 3 mm into it): fails earlier, 0.2635 s
     baffle_fracture_dp4_pd5_sm_v3) bf4_case baffle_fracture_dp4_pd5_sm_v3 5e-6 0.01 --set coupling.velocity=step_mean \
-            --set coupling.contact.impact_speed=3 ;;
+            --set coupling.contact.impact_speed=3 $UNDAMPED ;;
+    # Table 9's PD step, step-mean velocity and the case's Kelvin-Voigt damping (the runs above
+    # predate it and keep it off): the baffle lands whole instead of shattering from 0.28 s
+    baffle_fracture_dp4_pd5_sm_kv) bf4_case baffle_fracture_dp4_pd5_sm_kv 5e-6 0.01 --set coupling.velocity=step_mean ;;
     # elastic baffle (s0 = 1) at the default case's resolution (dp 7.5 mm, dx 4 mm, 3 PD
     # particles through the thickness, lattice centred in it), Table 9's fluid step 2.5e-4 s
     # (at 5e-4 s the fluid blew up after 0.36 s: docs/validation.md), to 0.45 s: the

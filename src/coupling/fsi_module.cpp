@@ -39,6 +39,8 @@ struct Link {
   Arr3 X;                          // reference positions of the structural particles
   std::vector<std::int32_t> nearest, owner, layer;  // nearest PD particle; owner after fracture
   std::vector<std::uint32_t> fragment_size;
+  std::vector<std::uint8_t> anchored;  // PD particles that may carry MPS particles (update_anchors)
+  std::size_t loose = 0;               // PD particles that are not anchored
   std::vector<double> ref_indicator;
   InterfaceMap motion, force_map;
   bool force_is_motion = false;    // PtoP and `force: consistent` share one map
@@ -204,16 +206,20 @@ class FsiModule : public Module {
     out["mps.ppe_nonconverged"] = double(t.ppe_nonconverged);
     out["mps.removed_particles"] = double(t.removed);
     std::uint64_t broken = 0;
-    std::size_t fragments = 0, fallbacks = 0;
+    std::size_t fragments = 0, fallbacks = 0, dropped = 0, loose = 0;
     for (const auto& L : links_) {
       broken += pd_.bodies()[L.body].broken_bonds() / 2;
       fragments += L.fragments;
       fallbacks += L.force().fallback_rows;
+      dropped += L.force().dropped_rows;
+      loose += L.loose;
     }
     out["pd.broken_bonds"] = double(broken);
     out["fsi.fragments"] = double(fragments);
     out["fsi.map_rebuilds"] = double(map_rebuilds_);
     out["fsi.force_fallback_rows"] = double(fallbacks);
+    out["fsi.force_dropped_rows"] = double(dropped);
+    out["fsi.loose_pd_particles"] = double(loose);
     out["fsi.fluid_kept_out"] = double(kept_out_);
     out["fsi.fluid_force_x"] = fluid_force_total_.x;
     out["fsi.fluid_force_y"] = fluid_force_total_.y;
@@ -363,12 +369,13 @@ class FsiModule : public Module {
       return;
     }
     pd.bonds = graph(b);
+    pd.anchored = L.anchored.empty() ? nullptr : L.anchored.data();
     const double radius = settings_.radius * fluid_->params().dp;
     builder_.build(mps, pd, L.owner.data(), {radius, settings_.motion}, L.motion);
     L.force_is_motion = settings_.force == ForceMap::consistent;
     if (!L.force_is_motion) {
       pd.eligible = L.surface.data();
-      builder_.build(mps, pd, L.owner.data(), {radius, Interpolation::shepard}, L.force_map);
+      builder_.build(mps, pd, L.owner.data(), {radius, Interpolation::shepard, true}, L.force_map);
     }
   }
 
@@ -383,7 +390,7 @@ class FsiModule : public Module {
     L.fragment.resize(np);
     L.fragments = contact::label_fragments(graph(b), L.fragment.data(), scratch_u32_);
     L.owner = L.nearest;
-    if (L.fragments > 1) own_by_large_fragments(L);  // a restart with fragments
+    update_anchors(L);  // a restart may resume with broken bonds
     L.motion = {};
     build_maps(L);
     for (int c = 0; c < 3; ++c) {
@@ -400,19 +407,23 @@ class FsiModule : public Module {
     structure_to_fluid(L);
   }
 
-  // MPS particles whose nearest PD particle is in a fragment smaller than one MPS particle
-  // ((dp/dx)^3 PD particles) go with the nearest large fragment (MapBuilder::own_by_large_fragments).
-  void own_by_large_fragments(Link& L) {
-    if (settings_.method == Method::ptop) return;  // dp = dx: every fragment is at least one MPS particle
+  // PD particles that can carry an MPS particle's load (coupling::mark_anchored: in a fragment of
+  // at least (dp/dx)^3 particles and, where dp > dx, with at least half the intact bonds of an
+  // intact lattice's corner particle), and owners moved off the others
+  // (MapBuilder::own_by_anchored). PtoP never re-owns: dp = dx, every PD particle has its MPS twin.
+  void update_anchors(Link& L) {
+    if (settings_.method == Method::ptop) return;
     const pd::Body& b = pd_.bodies()[L.body];
     const ParticleSet& s = b.particles();
-    const double dp = fluid_->params().dp, ratio = dp / b.spacing();
-    const auto min_fragment = std::size_t(std::ceil(ratio * ratio * ratio - 1e-9));
-    if (min_fragment <= 1) return;
+    const double ratio = fluid_->params().dp / b.spacing();
+    const auto min_fragment = std::max<std::size_t>(1, std::size_t(std::ceil(ratio * ratio * ratio - 1e-9)));
+    // At dp <= dx a PD particle is at least an MPS particle's size and carries its own face's load.
+    const std::uint32_t min_bonds = ratio > 1 + 1e-9 ? lattice_corner_bonds(b.horizon() / b.spacing()) / 2 : 0;
+    L.loose = mark_anchored(graph(b), L.fragment.data(), min_fragment, min_bonds, L.fragment_size, L.anchored);
     const PointCloud mps{L.X[0].data(), L.X[1].data(), L.X[2].data(), L.n()};
     const PointCloud pd0{s.real(b.f_initial, 0), s.real(b.f_initial, 1), s.real(b.f_initial, 2), s.size()};
-    builder_.own_by_large_fragments(mps, pd0, L.nearest.data(), L.fragment.data(), min_fragment,
-                                    settings_.radius * dp, L.fragment_size, L.owner);
+    builder_.own_by_anchored(mps, pd0, L.nearest.data(), L.anchored.data(), settings_.radius * fluid_->params().dp,
+                             L.owner);
   }
 
   double ghost_threshold(const pd::Body& b) const {
@@ -583,7 +594,7 @@ class FsiModule : public Module {
     if (b.broken_bonds() == L.broken_seen) return false;
     L.broken_seen = b.broken_bonds();
     L.fragments = contact::label_fragments(graph(b), L.fragment.data(), scratch_u32_);
-    if (L.fragments > 1) own_by_large_fragments(L);
+    update_anchors(L);
     update_surface(L);
     build_maps(L);
     L.maps_rebuilt = true;

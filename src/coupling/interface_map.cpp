@@ -75,17 +75,38 @@ void MapBuilder::find_owners(const PointCloud& mps, const PointCloud& pd, std::v
   }
 }
 
-std::size_t MapBuilder::own_by_large_fragments(const PointCloud& mps, const PointCloud& pd,
-                                               const std::int32_t* nearest, const std::int32_t* fragment,
-                                               std::size_t min_fragment, double radius,
-                                               std::vector<std::uint32_t>& size, std::vector<std::int32_t>& owner) {
+std::uint32_t lattice_corner_bonds(double m) {
+  const int r = int(std::floor(m));
+  std::uint32_t count = 0;
+  for (int i = 0; i <= r; ++i)
+    for (int j = 0; j <= r; ++j)
+      for (int k = 0; k <= r; ++k) count += (i + j + k > 0 && i * i + j * j + k * k < m * m);
+  return count;
+}
+
+std::size_t mark_anchored(const contact::BondGraph& g, const std::int32_t* fragment, std::size_t min_fragment,
+                          std::uint32_t min_bonds, std::vector<std::uint32_t>& size, std::vector<std::uint8_t>& anchored) {
+  anchored.resize(g.n);
+  size.assign(g.n, 0);
+  for (std::size_t a = 0; a < g.n; ++a) ++size[fragment[a]];
+  std::size_t loose = 0;
+#pragma omp parallel for schedule(static) reduction(+ : loose)
+  for (std::size_t a = 0; a < g.n; ++a) {
+    std::uint32_t intact = 0;
+    for (std::uint32_t k = g.offset[a]; k < g.offset[a + 1]; ++k) intact += g.intact[k] != 0;
+    anchored[a] = size[fragment[a]] >= min_fragment && intact >= min_bonds;
+    loose += !anchored[a];
+  }
+  return loose;
+}
+
+std::size_t MapBuilder::own_by_anchored(const PointCloud& mps, const PointCloud& pd, const std::int32_t* nearest,
+                                        const std::uint8_t* anchored, double radius, std::vector<std::int32_t>& owner) {
   owner.resize(mps.n);
-  size.assign(pd.n, 0);
-  for (std::size_t a = 0; a < pd.n; ++a) ++size[fragment[a]];
-  bool any_small = false;
-  for (std::size_t a = 0; a < pd.n && !any_small; ++a) any_small = size[fragment[a]] < min_fragment;
+  bool any_loose = false;
+  for (std::size_t a = 0; a < pd.n && !any_loose; ++a) any_loose = !anchored[a];
   std::size_t changed = 0;
-  if (!any_small) {  // the common case: no fragment below an MPS particle's size
+  if (!any_loose) {  // the common case: every PD particle can carry its MPS particles
     for (std::size_t i = 0; i < mps.n; ++i) changed += owner[i] != nearest[i], owner[i] = nearest[i];
     return changed;
   }
@@ -94,16 +115,16 @@ std::size_t MapBuilder::own_by_large_fragments(const PointCloud& mps, const Poin
 #pragma omp parallel for schedule(dynamic, 256) reduction(+ : changed)
   for (std::size_t i = 0; i < mps.n; ++i) {
     std::int32_t who = nearest[i];
-    if (who >= 0 && size[fragment[who]] < min_fragment) {
+    if (who >= 0 && !anchored[who]) {
       const Vec3 p{mps.x[i], mps.y[i], mps.z[i]};
       double best = r2;
-      std::int32_t big = -1;
+      std::int32_t firm = -1;
       grid_.for_each_candidate(p, radius, [&](std::uint32_t a) {
-        if (size[fragment[a]] < min_fragment) return;
+        if (!anchored[a]) return;
         const double d = norm2(Vec3{pd.x[a], pd.y[a], pd.z[a]} - p);
-        if (d < best || (d == best && std::int32_t(a) < big)) best = d, big = std::int32_t(a);
+        if (d < best || (d == best && std::int32_t(a) < firm)) best = d, firm = std::int32_t(a);
       });
-      if (big >= 0) who = big;
+      if (firm >= 0) who = firm;
     }
     changed += owner[i] != who;
     owner[i] = who;
@@ -112,10 +133,10 @@ std::size_t MapBuilder::own_by_large_fragments(const PointCloud& mps, const Poin
 }
 
 std::size_t MapBuilder::row_candidates(std::size_t i, const PointCloud& mps, const PdPoints& pd, std::int32_t o,
-                                       double radius, std::int32_t* stamp, std::uint32_t* dst,
-                                       bool* fell_back) const {
+                                       const MapOptions& opt, std::int32_t* stamp, std::uint32_t* dst,
+                                       RowKind* kind) const {
   const Vec3 p{mps.x[i], mps.y[i], mps.z[i]};
-  const double r2 = radius * radius;
+  const double r2 = opt.radius * opt.radius;
   const contact::BondGraph& g = pd.bonds;
   const bool sided = g.offset != nullptr && o >= 0;
   const std::int32_t tag = std::int32_t(i) + 1;
@@ -128,19 +149,30 @@ std::size_t MapBuilder::row_candidates(std::size_t i, const PointCloud& mps, con
       if (g.intact[k] && stamp[g.neighbor[k]] == tag) return true;
     return false;
   };
-  std::size_t c = 0;
-  grid_.for_each_candidate(p, radius, [&](std::uint32_t a) {
-    if (pd.eligible && !pd.eligible[a]) return;
-    const double d2 = norm2(Vec3{pd.x0[a], pd.y0[a], pd.z0[a]} - p);
-    if (!(d2 < r2) || !same_side(a)) return;
-    if (dst) dst[c] = a;
-    ++c;
-  });
-  if (fell_back) *fell_back = false;
-  if (c == 0 && o >= 0) {  // fallback: the owner alone
-    if (dst) dst[0] = std::uint32_t(o);
-    if (fell_back) *fell_back = true;
-    c = 1;
+  auto gather = [&](const std::uint8_t* eligible) {
+    std::size_t c = 0;
+    grid_.for_each_candidate(p, opt.radius, [&](std::uint32_t a) {
+      if ((eligible && !eligible[a]) || (pd.anchored && !pd.anchored[a])) return;
+      const double d2 = norm2(Vec3{pd.x0[a], pd.y0[a], pd.z0[a]} - p);
+      if (!(d2 < r2) || !same_side(a)) return;
+      if (dst) dst[c] = a;
+      ++c;
+    });
+    return c;
+  };
+  if (kind) *kind = RowKind::regular;
+  std::size_t c = gather(pd.eligible);
+  if (c == 0 && o >= 0) {
+    if (kind) *kind = RowKind::fallback;
+    if (pd.eligible) c = gather(nullptr);  // the anchored particles of the side, eligible or not
+    if (c == 0) {
+      if (opt.drop_unanchored && pd.anchored && !pd.anchored[o]) {
+        if (kind) *kind = RowKind::dropped;
+      } else {  // the owner alone
+        if (dst) dst[0] = std::uint32_t(o);
+        c = 1;
+      }
+    }
   }
   return c;
 }
@@ -154,6 +186,7 @@ void MapBuilder::build(const PointCloud& mps, const PdPoints& pd, const std::int
   out.col.clear();
   out.weight.clear();
   out.fallback_rows = 0;
+  out.dropped_rows = 0;
   if (pd.n == 0 || mps.n == 0) {
     out.build_transpose();
     return;
@@ -168,22 +201,23 @@ void MapBuilder::build(const PointCloud& mps, const PdPoints& pd, const std::int
 #pragma omp parallel for schedule(dynamic, 128)
   for (std::size_t i = 0; i < mps.n; ++i) {
     std::int32_t* stamp = sided ? stamps_.data() + std::size_t(omp_get_thread_num()) * pd.n : nullptr;
-    count[i] = std::uint32_t(row_candidates(i, mps, pd, owner ? owner[i] : -1, opt.radius, stamp, nullptr, nullptr));
+    count[i] = std::uint32_t(row_candidates(i, mps, pd, owner ? owner[i] : -1, opt, stamp, nullptr, nullptr));
   }
   for (std::size_t i = 0; i < mps.n; ++i) out.row_start[i + 1] += out.row_start[i];
   out.col.resize(out.row_start[mps.n]);
   out.weight.resize(out.row_start[mps.n]);
-  std::size_t fallbacks = 0;
-#pragma omp parallel for schedule(dynamic, 128) reduction(+ : fallbacks)
+  std::size_t fallbacks = 0, dropped = 0;
+#pragma omp parallel for schedule(dynamic, 128) reduction(+ : fallbacks, dropped)
   for (std::size_t i = 0; i < mps.n; ++i) {
     std::int32_t* stamp = sided ? stamps_.data() + std::size_t(omp_get_thread_num()) * pd.n : nullptr;
     const std::uint32_t b = out.row_start[i], e = out.row_start[i + 1];
-    if (b == e) continue;  // no owner, nothing near: the row stays empty
-    bool fell_back = false;
-    row_candidates(i, mps, pd, owner ? owner[i] : -1, opt.radius, stamp, out.col.data() + b, &fell_back);
+    RowKind kind = RowKind::regular;
+    row_candidates(i, mps, pd, owner ? owner[i] : -1, opt, stamp, out.col.data() + b, &kind);
+    fallbacks += kind != RowKind::regular;
+    dropped += kind == RowKind::dropped;
+    if (b == e) continue;  // no owner, nothing near, or dropped: the row stays empty
     double* w = out.weight.data() + b;
-    if (fell_back) {
-      fallbacks += 1;
+    if (e - b == 1) {  // the owner alone, or a single particle within reach
       w[0] = 1;
       continue;
     }
@@ -229,6 +263,7 @@ void MapBuilder::build(const PointCloud& mps, const PdPoints& pd, const std::int
     for (std::uint32_t k = 0; k < e - b; ++k) w[k] /= total;
   }
   out.fallback_rows = fallbacks;
+  out.dropped_rows = dropped;
   out.build_transpose();
 }
 

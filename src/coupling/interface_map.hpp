@@ -36,7 +36,10 @@ struct InterfaceMap {
   // Transpose: the entries of PD particle a are [col_start[a], col_start[a+1]), in row order.
   std::vector<std::uint32_t> col_start, row;
   std::vector<double> col_weight;
-  std::size_t fallback_rows = 0;  // rows that found no eligible PD particle within r_ei: their owner only
+  // Rows that found no eligible PD particle within r_ei: spread over the anchored particles of
+  // their side instead, or their owner alone.
+  std::size_t fallback_rows = 0;
+  std::size_t dropped_rows = 0;  // rows left empty: no anchored PD particle within r_ei (MapOptions)
 
   std::size_t entries() const { return col.size(); }
   /// Fills the transpose from the rows (stable: the same order for any thread count).
@@ -52,13 +55,35 @@ struct PdPoints {
   std::size_t n = 0;
   contact::BondGraph bonds;                // offset null: no crack-side test
   const std::uint8_t* eligible = nullptr;  // null: every PD particle may take part
+  const std::uint8_t* anchored = nullptr;  // null: every PD particle is anchored (mark_anchored)
   PointCloud cloud() const { return {x0, y0, z0, n}; }
 };
 
 struct MapOptions {
   double radius = 0;  // r_ei (m)
   Interpolation interpolation = Interpolation::linear;
+  // A row with no anchored PD particle within r_ei stays empty (the force map: the fluid's load
+  // on debris it cannot resolve is dropped, counted in dropped_rows) instead of taking its
+  // owner alone (the motion map: the MPS particle follows the debris).
+  bool drop_unanchored = false;
 };
+
+/// Anchored PD particles: those that can carry an MPS particle's load. A particle is not
+/// anchored if its fragment has fewer than `min_fragment` particles ((dp/dx)^3: smaller than
+/// one MPS particle, which stands for a fluid cell of dp^3) or if it keeps fewer than
+/// `min_bonds` intact bonds (hanging by a thread: the load of an MPS particle, (dp/dx)^2 times
+/// its own face's, tears its last bonds, and the explicit exchange with a fluid cell many
+/// times heavier than it feeds back: the MPS particle follows it, the fluid's pressure on it
+/// grows, and it is thrown out at tens of m/s). `fragment`: labels from
+/// contact::label_fragments; `size_scratch` is resized, not shrunk. Returns the number of
+/// particles that are not anchored.
+std::size_t mark_anchored(const contact::BondGraph& bonds, const std::int32_t* fragment, std::size_t min_fragment,
+                          std::uint32_t min_bonds, std::vector<std::uint32_t>& size_scratch,
+                          std::vector<std::uint8_t>& anchored);
+
+/// Intact bonds of the corner particle of a cubic lattice whose horizon is `m` spacings (28 at
+/// m = 3.015): the fewest an unbroken body on a lattice has.
+std::uint32_t lattice_corner_bonds(double m);
 
 class MapBuilder {
  public:
@@ -66,33 +91,35 @@ class MapBuilder {
   /// index). The owner decides the crack side of an MPS particle.
   void find_owners(const PointCloud& mps, const PointCloud& pd, std::vector<std::int32_t>& owner);
 
-  /// Kernel map with radius r_ei. A PD particle a enters row i if it is eligible, within
-  /// r_ei, and on the side of the owner o = owner[i]: a == o, or a and o are joined by
+  /// Kernel map with radius r_ei. A PD particle a enters row i if it is eligible, anchored,
+  /// within r_ei, and on the side of the owner o = owner[i]: a == o, or a and o are joined by
   /// an intact bond, or by two intact bonds through a third particle. A row with no such
-  /// particle takes its owner with weight 1 (counted in fallback_rows), so no force is lost.
+  /// particle (counted in fallback_rows) takes the anchored particles of its side within r_ei
+  /// whether eligible or not (the force map: a row over a broken region whose surface flags
+  /// miss it spreads its load instead of putting it on one particle), else its owner with
+  /// weight 1 - unless the owner is not anchored and options.drop_unanchored is set: then the
+  /// row stays empty (dropped_rows).
   void build(const PointCloud& mps, const PdPoints& pd, const std::int32_t* owner, const MapOptions& options,
              InterfaceMap& out);
 
-  /// Owners after fracture. An MPS particle stands for a fluid cell of dp^3; a fragment with
-  /// fewer PD particles than `min_fragment` ((dp/dx)^3) is smaller than that and cannot carry
-  /// it: its MPS particles would pass their whole -P dp^2 n to the fragment's few particles
-  /// (a lone PD particle at dp/dx = 4 would take 16 times its own face's load). Each MPS point
-  /// whose nearest PD particle (`nearest`, from find_owners) lies in such a fragment takes the
-  /// nearest PD particle of a fragment at least that large within `radius` (reference
-  /// positions), or keeps `nearest` if there is none. `fragment` holds fragment labels (PD
-  /// indices, contact::label_fragments); `size_scratch` is resized, not shrunk. Returns the
-  /// number of points whose entry in `owner` changed.
-  std::size_t own_by_large_fragments(const PointCloud& mps, const PointCloud& pd, const std::int32_t* nearest,
-                                     const std::int32_t* fragment, std::size_t min_fragment, double radius,
-                                     std::vector<std::uint32_t>& size_scratch, std::vector<std::int32_t>& owner);
+  /// Owners after fracture. Each MPS point whose nearest PD particle (`nearest`, from
+  /// find_owners) is not anchored takes the nearest anchored PD particle within `radius`
+  /// (reference positions), or keeps `nearest` if there is none. A fragment smaller than an
+  /// MPS particle, or a particle hanging by a few bonds, would otherwise take that particle's
+  /// whole -P dp^2 n (a lone PD particle at dp/dx = 4: 16 times its own face's load). Returns
+  /// the number of points whose entry in `owner` changed.
+  std::size_t own_by_anchored(const PointCloud& mps, const PointCloud& pd, const std::int32_t* nearest,
+                              const std::uint8_t* anchored, double radius, std::vector<std::int32_t>& owner);
 
   /// Point-to-point map: each MPS point takes the PD particle within `tolerance` of it.
   /// Throws InputError if one has none (PtoP needs dp = dx and one lattice).
   void point_to_point(const PointCloud& mps, const PointCloud& pd, double tolerance, InterfaceMap& out);
 
  private:
+  enum class RowKind { regular, fallback, dropped };
   std::size_t row_candidates(std::size_t i, const PointCloud& mps, const PdPoints& pd, std::int32_t owner,
-                             double radius, std::int32_t* stamp, std::uint32_t* dst, bool* fell_back) const;
+                             const MapOptions& options, std::int32_t* stamp, std::uint32_t* dst,
+                             RowKind* kind) const;
   CellGrid grid_;
   std::vector<std::int32_t> stamps_;  // per thread, one entry per PD particle
 };

@@ -325,9 +325,9 @@ TEST(InterfaceMap, UniformPressureGivesUniformLoadOnTheFace) {
 }
 
 // A PD particle set free (all its bonds broken) is smaller than an MPS particle at dp/dx = 4:
-// the MPS particles it owned go with the nearest PD particle of the body; with a fragment of at
-// least (dp/dx)^3 particles, or dp = dx, nothing changes. Then no row of the force map puts
-// a whole MPS particle's force on the lone particle.
+// it is not anchored, and the MPS particles it owned go with the nearest PD particle of the
+// body; with a fragment of at least (dp/dx)^3 particles, or dp = dx, nothing changes. Then no
+// row of the force map puts a whole MPS particle's force on the lone particle.
 TEST(InterfaceMap, FragmentsSmallerThanAnMpsParticleGiveTheirMpsParticlesAway) {
   PlateSetup s = make_setup(4.0);
   const std::size_t np = s.pd.size();
@@ -337,13 +337,15 @@ TEST(InterfaceMap, FragmentsSmallerThanAnMpsParticleGiveTheirMpsParticlesAway) {
     return norm(a - s.pd.at(lone)) < 1e-12 || norm(b - s.pd.at(lone)) < 1e-12;
   });
   std::vector<std::int32_t> frag(np);
-  std::vector<std::uint32_t> scratch;
-  ASSERT_EQ(contact::label_fragments(s.bonds.graph(), frag.data(), scratch), 2u);
+  std::vector<std::uint32_t> sizes;
+  ASSERT_EQ(contact::label_fragments(s.bonds.graph(), frag.data(), sizes), 2u);
+  std::vector<std::uint8_t> anchored;
+  EXPECT_EQ(mark_anchored(s.bonds.graph(), frag.data(), 64, 1, sizes, anchored), 1u);
+  EXPECT_FALSE(anchored[std::size_t(lone)]);
   MapBuilder mb;
   std::vector<std::int32_t> owner = s.owner;  // the count is of changes against the vector's contents
-  std::vector<std::uint32_t> sizes;
-  const std::size_t changed = mb.own_by_large_fragments(s.mps.cloud(), s.pd.cloud(), s.owner.data(), frag.data(), 64,
-                                                        2 * s.dp, sizes, owner);
+  const std::size_t changed = mb.own_by_anchored(s.mps.cloud(), s.pd.cloud(), s.owner.data(), anchored.data(),
+                                                 2 * s.dp, owner);
   EXPECT_GE(changed, 1u);
   for (std::size_t i = 0; i < s.mps.size(); ++i) {
     if (s.owner[i] != lone) {
@@ -357,20 +359,103 @@ TEST(InterfaceMap, FragmentsSmallerThanAnMpsParticleGiveTheirMpsParticlesAway) {
       if (std::int32_t(a) != lone) best = std::min(best, norm(s.pd.at(a) - s.mps.at(i)));
     EXPECT_NEAR(norm(s.pd.at(std::size_t(owner[i])) - s.mps.at(i)), best, 1e-15) << i;
   }
-  // The force map (surface particles eligible; the lone particle has no bonds, no surface):
-  // no row falls back onto the lone particle.
+  // The force map (the lone particle has no bonds, no surface): no row takes it.
   std::vector<std::uint8_t> eligible(np, 1);
   eligible[std::size_t(lone)] = 0;
   InterfaceMap map;
   mb.build(s.mps.cloud(), pd_points(s, eligible.data()), owner.data(), {2 * s.dp, Interpolation::shepard}, map);
   for (std::size_t k = 0; k < map.col.size(); ++k) EXPECT_NE(std::int32_t(map.col[k]), lone);
-  // The same body at min_fragment 1 (dp = dx), and no fragment below 64 when nothing broke.
-  EXPECT_EQ(mb.own_by_large_fragments(s.mps.cloud(), s.pd.cloud(), s.owner.data(), frag.data(), 1, 2 * s.dp, sizes,
-                                      owner),
-            changed);  // back to the nearest owners
+  // At dp = dx (min_fragment 1, no bond count) everything is anchored: back to the nearest owners.
+  EXPECT_EQ(mark_anchored(s.bonds.graph(), frag.data(), 1, 0, sizes, anchored), 0u);
+  EXPECT_EQ(mb.own_by_anchored(s.mps.cloud(), s.pd.cloud(), s.owner.data(), anchored.data(), 2 * s.dp, owner),
+            changed);
   EXPECT_EQ(owner, s.owner);
-  std::vector<std::int32_t> one(np, 0);
-  EXPECT_EQ(mb.own_by_large_fragments(s.mps.cloud(), s.pd.cloud(), s.owner.data(), one.data(), 64, 2 * s.dp, sizes,
-                                      owner),
-            0u);
+}
+
+TEST(InterfaceMap, TheFewestBondsOfAnIntactLatticeAreItsCornersAndCountAsAnchored) {
+  EXPECT_EQ(lattice_corner_bonds(1.015), 3u);
+  EXPECT_EQ(lattice_corner_bonds(2.015), 10u);
+  EXPECT_EQ(lattice_corner_bonds(3.015), 28u);
+  const PlateSetup s = make_setup(4.0);
+  const contact::BondGraph g = s.bonds.graph();
+  std::uint32_t fewest = ~0u;
+  for (std::size_t a = 0; a < g.n; ++a) fewest = std::min(fewest, g.offset[a + 1] - g.offset[a]);
+  EXPECT_EQ(fewest, lattice_corner_bonds(3.015));
+  // The coupling's threshold (half a corner's bonds) leaves every particle of an intact body anchored.
+  std::vector<std::int32_t> frag(g.n, 0);
+  std::vector<std::uint32_t> sizes;
+  std::vector<std::uint8_t> anchored;
+  EXPECT_EQ(mark_anchored(g, frag.data(), 64, lattice_corner_bonds(3.015) / 2, sizes, anchored), 0u);
+}
+
+// A PD particle hanging by its few nearest-neighbour bonds (still one fragment with the body)
+// cannot carry an MPS particle's load: it is not anchored, owns no MPS particle and enters no
+// row. A force row that finds no eligible (surface) particle spreads its load over the
+// anchored particles of its side instead of putting it on its owner; a row with no anchored
+// particle within reach keeps its owner in the motion map and is dropped from the force map.
+TEST(InterfaceMap, ParticlesHangingByAFewBondsCarryNoMpsParticle) {
+  PlateSetup s = make_setup(4.0);
+  const std::size_t np = s.pd.size();
+  const std::int32_t hung = s.owner[0];
+  const Vec3 ph = s.pd.at(std::size_t(hung));
+  s.bonds = make_bonds(s.pd, 3.015 * s.dx, [&](const Vec3& a, const Vec3& b) {
+    const bool touches = norm(a - ph) < 1e-12 || norm(b - ph) < 1e-12;
+    return touches && norm(a - b) > 1.01 * s.dx;  // keeps the bonds to its nearest neighbours
+  });
+  const contact::BondGraph g = s.bonds.graph();
+  std::vector<std::int32_t> frag(np);
+  std::vector<std::uint32_t> sizes;
+  ASSERT_EQ(contact::label_fragments(g, frag.data(), sizes), 1u);
+  std::uint32_t kept = 0;
+  for (std::uint32_t k = g.offset[hung]; k < g.offset[hung + 1]; ++k) kept += g.intact[k];
+  ASSERT_GE(kept, 1u);
+  ASSERT_LE(kept, 6u);
+  std::vector<std::uint8_t> anchored;
+  const std::uint32_t min_bonds = lattice_corner_bonds(3.015) / 2;
+  ASSERT_EQ(mark_anchored(g, frag.data(), 64, min_bonds, sizes, anchored), 1u);
+  EXPECT_FALSE(anchored[std::size_t(hung)]);
+  MapBuilder mb;
+  std::vector<std::int32_t> owner;
+  EXPECT_GE(mb.own_by_anchored(s.mps.cloud(), s.pd.cloud(), s.owner.data(), anchored.data(), 2 * s.dp, owner), 1u);
+  for (std::size_t i = 0; i < s.mps.size(); ++i) EXPECT_NE(owner[i], hung) << i;
+  PdPoints pd = pd_points(s);
+  pd.anchored = anchored.data();
+  for (Interpolation how : {Interpolation::shepard, Interpolation::linear}) {
+    InterfaceMap map;
+    mb.build(s.mps.cloud(), pd, owner.data(), {2 * s.dp, how}, map);
+    EXPECT_EQ(map.fallback_rows, 0u);
+    for (std::size_t k = 0; k < map.col.size(); ++k) EXPECT_NE(std::int32_t(map.col[k]), hung);
+  }
+  // No eligible particle anywhere: every force row falls back onto its side's anchored
+  // particles within r_ei (many of them, weights summing to one), none onto one particle.
+  const std::vector<std::uint8_t> none(np, 0);
+  pd.eligible = none.data();
+  InterfaceMap spread;
+  mb.build(s.mps.cloud(), pd, owner.data(), {2 * s.dp, Interpolation::shepard, true}, spread);
+  EXPECT_EQ(spread.fallback_rows, s.mps.size());
+  EXPECT_EQ(spread.dropped_rows, 0u);
+  for (std::size_t i = 0; i < s.mps.size(); ++i) {
+    EXPECT_GT(spread.row_start[i + 1] - spread.row_start[i], 8u) << i;
+    double sum = 0;
+    for (std::uint32_t k = spread.row_start[i]; k < spread.row_start[i + 1]; ++k) {
+      EXPECT_NE(std::int32_t(spread.col[k]), hung);
+      EXPECT_GT(spread.weight[k], 0.0);
+      sum += spread.weight[k];
+    }
+    EXPECT_NEAR(sum, 1.0, 1e-14) << i;
+  }
+  // Nothing anchored (debris only): the motion map keeps the owners, the force map drops the rows.
+  const std::vector<std::uint8_t> loose(np, 0);
+  pd.eligible = nullptr;
+  pd.anchored = loose.data();
+  InterfaceMap motion, force;
+  mb.build(s.mps.cloud(), pd, s.owner.data(), {2 * s.dp, Interpolation::linear}, motion);
+  for (std::size_t i = 0; i < s.mps.size(); ++i) {
+    ASSERT_EQ(motion.row_start[i + 1] - motion.row_start[i], 1u);
+    EXPECT_EQ(std::int32_t(motion.col[motion.row_start[i]]), s.owner[i]);
+  }
+  EXPECT_EQ(motion.fallback_rows, s.mps.size());
+  mb.build(s.mps.cloud(), pd, s.owner.data(), {2 * s.dp, Interpolation::shepard, true}, force);
+  EXPECT_EQ(force.entries(), 0u);
+  EXPECT_EQ(force.dropped_rows, s.mps.size());
 }

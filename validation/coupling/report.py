@@ -938,6 +938,8 @@ def main():
            s0=0.127)
     baffle(out, root, rows, figdir, "baffle_fracture_dp4_pd5_sm_v3",
            "baffle with fracture, dp 4 mm, PD step 5e-6 s, step-mean velocity, contact for 3 m/s", s0=0.127)
+    baffle(out, root, rows, figdir, "baffle_fracture_dp4_pd5_sm_kv",
+           "baffle with fracture, dp 4 mm, PD step 5e-6 s, step-mean velocity, Kelvin-Voigt", s0=0.127)
     baffle(out, root, rows, figdir, "default", "default case (coarse baffle)")
     elastic_baffle(out, root, rows, figdir)
     elastic_baffle(out, root, rows, figdir, "elastic_baffle_dp5", "elastic baffle, dp 5 mm")
