@@ -396,15 +396,41 @@ class FsiModule : public Module {
     for (int c = 0; c < 3; ++c) {
       L.mps_force[c].assign(n, 0), L.mps_normal[c].assign(n, 0), L.fluid_force[c].assign(np, 0);
     }
-    // Reference surface indicator of the intact body (ghost particles are judged against it).
-    L.ref_indicator.resize(n);
-    const double* g[3];
-    structural_indicator(L.motion, cptr(L.g, g), L.ref_indicator.data());
+    reference_indicator(L);
     L.broken_seen = b.broken_bonds();
-    // A restart may resume with broken bonds: bring the types up to date.
-    std::int32_t* type = fluid_->walls().integer(fluid_->walls().find_int("type")) + L.begin;
-    update_structural_types(L.motion, g, L.ref_indicator.data(), L.layer.data(), ghost_threshold(b), type);
+    // The structural particles' types are those of the last update: by layer at the start
+    // (MpsSolver::add_walls), from the checkpoint on a restart (recomputing them at the restored
+    // positions would judge the ghosts at other surface vectors than the run did).
     structure_to_fluid(L);
+  }
+
+  // The surface indicator of the intact body in its reference configuration, which ghost
+  // particles are judged against (update_structural_types). Computed from the reference
+  // positions with every bond intact, so a restart after fracture gets the values of the start
+  // (the current bonds and positions would make the crack faces part of the reference).
+  void reference_indicator(Link& L) {
+    const pd::Body& b = pd_.bodies()[L.body];
+    const ParticleSet& s = b.particles();
+    const auto& f = b.bonds();
+    const std::size_t np = s.size();
+    std::vector<std::uint8_t> all(f.intact.size(), 1);
+    const contact::BondGraph intact{f.offset.data(), f.neighbor.data(), all.data(), f.particles()};
+    const double* x0[3] = {s.real(b.f_initial, 0), s.real(b.f_initial, 1), s.real(b.f_initial, 2)};
+    Arr3 g0;
+    for (int c = 0; c < 3; ++c) g0[c].resize(np);
+    double* g[3] = {g0[0].data(), g0[1].data(), g0[2].data()};
+    pd_surface_vectors(x0, intact, f.length.data(), b.spacing(), b.horizon(), g);
+    InterfaceMap map;
+    if (settings_.method == Method::kfbi) {
+      const PointCloud mps{L.X[0].data(), L.X[1].data(), L.X[2].data(), L.n()};
+      PdPoints pd;
+      pd.x0 = x0[0], pd.y0 = x0[1], pd.z0 = x0[2], pd.n = np;
+      pd.bonds = intact;
+      builder_.build(mps, pd, L.nearest.data(), {settings_.radius * fluid_->params().dp, settings_.motion}, map);
+    }
+    L.ref_indicator.resize(L.n());
+    const double* cg[3];
+    structural_indicator(settings_.method == Method::kfbi ? map : L.motion, cptr(g0, cg), L.ref_indicator.data());
   }
 
   // PD particles that can carry an MPS particle's load (coupling::mark_anchored: in a fragment of

@@ -29,6 +29,17 @@ void PdSolver::initialize(double time) {
   for (auto& b : bodies_) {
     const std::size_t n = b.set_.size();
     if (b.family_.particles() != n) b.build_bonds();
+    // The displacement is not in checkpoints (positions are): a restart must not leave it at
+    // zero until the first step - a coupling moves the fluid's structural particles by it.
+    {
+      auto& s = b.set_;
+      double* X[3] = {s.x(), s.y(), s.z()};
+      double* U[3] = {s.real(b.f_disp, 0), s.real(b.f_disp, 1), s.real(b.f_disp, 2)};
+      const double* X0[3] = {s.real(b.f_initial, 0), s.real(b.f_initial, 1), s.real(b.f_initial, 2)};
+#pragma omp parallel for schedule(static)
+      for (std::size_t i = 0; i < n; ++i)
+        for (int c = 0; c < 3; ++c) U[c][i] = X[c][i] - X0[c][i];
+    }
     b.weighted_volume_.assign(n, 0);
     b.coef_a_.assign(n, 0);
     for (auto& g : b.shape_g_) g.assign(n, 0);

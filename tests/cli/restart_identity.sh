@@ -68,6 +68,11 @@ check_case pd cases/cantilever_plate.yaml 0.002 0.001 --set output.interval=0.00
 # wall particles only (the walls move), the restart all of them at its first list build; the
 # rows found, and so the results, are the same.
 check_case fsi cases/default.yaml 0.05 0.025 --set output.interval=0.0125
+# The same past the fracture (damage from 0.1825 s): a restart with broken bonds keeps the saved
+# ghost types, judges ghosts against the intact body's indicator and moves the structural
+# particles by the restored displacement (before 2026-12-22 it put them back at their
+# reference positions for the first fluid step).
+check_case fsi_fracture cases/default.yaml 0.24 0.2 --set output.interval=0.02
 check_interrupt mps cases/hydrostatic_tank.yaml --set fluid.spacing=0.02 --set time.end=0.2 \
   --set output.interval=0.1 --set output.probe_interval=0.004
 
