@@ -23,6 +23,12 @@ fluid:
   # (fluid kinetic energy 0.73 -> 7.9 J, particles thrown out of the tank; 2026-12-14 05:53 UTC),
   # with Jacobi it runs smoothly (docs/validation.md, "Column collapse").
   ppe: {gamma: 0.01, tolerance: 1.0e-5, preconditioner: jacobi}
+  # Fluid-fluid collision distance 0.8 dp (solver default 0.5; fluid-wall pairs keep 0.5): the
+  # thin surge along the dry floor is all free surface (p = 0), so only the collision model keeps
+  # its particles apart; at 0.5 dp it packed to 2.9 n0 by t = 0.18 s and, in the 0.438 m tank at
+  # a fixed 2.5e-4 s, to 20 n0 and blew up at the far wall at 0.399 s; at 0.8 dp it stays below
+  # 1.2 n0 and smooth (docs/mps.md, "Collision distance and thin sheets").
+  collision: {distance: 0.8, wall_distance: 0.5}
   escape: remove
 probes:
   # The surge's leading edge (Martin and Moyce measured it on the floor): the farthest

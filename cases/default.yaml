@@ -31,6 +31,10 @@ fluid:
     - tank: {min: [0, 0, 0], max: [0.584, 0.06, 0.438], open_top: true}
       layers: 3
   ppe: {gamma: 0.01, tolerance: 1.0e-6, preconditioner: twolevel}
+  # As elastic_baffle_fracture.yaml: the thin surge over the dry floor is all free surface and
+  # only the collision model keeps it apart; fluid-wall pairs (the baffle) keep 0.5 dp
+  # (docs/mps.md, "Collision distance and thin sheets").
+  collision: {distance: 0.8, wall_distance: 0.5}
   escape: remove
 structures:
   - name: baffle

@@ -46,6 +46,13 @@ fluid:
     - tank: {min: [0, 0, 0], max: [0.584, 0.06, 0.438], open_top: true}
       layers: 3
   ppe: {gamma: 0.01, tolerance: 1.0e-6, preconditioner: jacobi}
+  # Fluid-fluid collision distance 0.8 dp (solver default 0.5): the thin surge along the dry
+  # floor is all free surface (p = 0), so only the collision model keeps its particles apart;
+  # at 0.5 dp it packed to 2-20x n0 and blew up at the far wall at 0.39 s (dp 4 mm, no baffle);
+  # at 0.8 dp it stays below 1.2 n0 and smooth to 0.45 s. Fluid-wall pairs keep 0.5 dp: the
+  # baffle's MPS particles take no reaction from the collision model, and at 0.8 dp they held
+  # the water off the baffle (tip -6 % at 0.20 s). docs/mps.md, "Collision distance and thin sheets".
+  collision: {distance: 0.8, wall_distance: 0.5}
   escape: remove
 structures:
   - name: baffle

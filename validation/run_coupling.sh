@@ -64,6 +64,9 @@ bf4_case() {  # name PD-step checkpoint-interval [options]: the baffle fracture 
 # 1e-5 s, docs/coupling.md, "Fast PD modes and the staggered exchange"): those runs keep it off to
 # stay what they were, the *_kv cases below have it.
 UNDAMPED="--set structures.0.kelvin_voigt_time=0"
+# The baffle-fracture case's collision distance is 0.8 dp since 2026-12-22 (docs/mps.md, "Collision
+# distance and thin sheets"): the runs before it keep the solver's 0.5 dp to stay what they were.
+NARROW_COLLISION="--set fluid.collision.distance=0.5"
 
 for c in $CASES; do
   case $c in
@@ -150,34 +153,40 @@ for c in $CASES; do
     baffle_fracture) run baffle_fracture elastic_baffle_fracture --set fluid.spacing=0.006 \
             --set structures.0.spacing=1.5e-3 --set "structures.0.origin=[0.001,-0.0005,0]" \
             --set time.dt=5e-4 --set structures.0.time_step=2.5e-5 --set time.end="${BAFFLE_END:-0.36}" \
-            --set output.interval=0.01 $UNDAMPED ;;
+            --set output.interval=0.01 $UNDAMPED $NARROW_COLLISION ;;
     # the same with the structural particles' step-mean velocity (coupling.velocity, as the
     # elastic baffle's case sets it)
     baffle_fracture_sm) run baffle_fracture_sm elastic_baffle_fracture --set fluid.spacing=0.006 \
             --set structures.0.spacing=1.5e-3 --set "structures.0.origin=[0.001,-0.0005,0]" \
             --set time.dt=5e-4 --set structures.0.time_step=2.5e-5 --set time.end="${BAFFLE_END:-0.36}" \
-            --set output.interval=0.01 --set coupling.velocity=step_mean $UNDAMPED ;;
+            --set output.interval=0.01 --set coupling.velocity=step_mean $UNDAMPED $NARROW_COLLISION ;;
     # the same at fluid dp = 4 mm (15 particles across the tank; four MPS layers in the baffle at
     # x = 0.286-0.298 m, the outer two on its faces: at 6 mm the upstream layer is 5 mm behind its
     # face; 40 515 fluid, 119 796 wall particles) with Table 9's fluid step 2.5e-4 s (at dp 6 mm
     # 5e-4 s blew up in the splash after 0.32 s), 10 PD sub-steps, to 0.4 s, checkpoints every 0.02 s
-    baffle_fracture_dp4) bf4_case baffle_fracture_dp4 2.5e-5 0.02 $UNDAMPED ;;
+    baffle_fracture_dp4) bf4_case baffle_fracture_dp4 2.5e-5 0.02 $UNDAMPED $NARROW_COLLISION ;;
     # the same with the step-mean velocity (at the PD velocity the baffle's MPS particles' pressure
     # blows up at 0.30 s and the run stops at 0.31 s)
-    baffle_fracture_dp4_sm) bf4_case baffle_fracture_dp4_sm 2.5e-5 0.02 --set coupling.velocity=step_mean $UNDAMPED ;;
+    baffle_fracture_dp4_sm) bf4_case baffle_fracture_dp4_sm 2.5e-5 0.02 --set coupling.velocity=step_mean $UNDAMPED $NARROW_COLLISION ;;
     # the same with Table 9's PD step 5e-6 s (50 sub-steps; at 2.5e-5 s the run warns that a
     # contact is resolved with about 10 steps), checkpoints every 0.01 s
-    baffle_fracture_dp4_pd5) bf4_case baffle_fracture_dp4_pd5 5e-6 0.01 $UNDAMPED ;;
+    baffle_fracture_dp4_pd5) bf4_case baffle_fracture_dp4_pd5 5e-6 0.01 $UNDAMPED $NARROW_COLLISION ;;
     # Table 9's PD step with the step-mean velocity (at 2.5e-5 s a fragment particle of the
     # broken end left through the floor at the contact, 0.3325 s)
-    baffle_fracture_dp4_pd5_sm) bf4_case baffle_fracture_dp4_pd5_sm 5e-6 0.01 --set coupling.velocity=step_mean $UNDAMPED ;;
+    baffle_fracture_dp4_pd5_sm) bf4_case baffle_fracture_dp4_pd5_sm 5e-6 0.01 --set coupling.velocity=step_mean $UNDAMPED $NARROW_COLLISION ;;
     # the same with a contact stiffness for 3 m/s impacts instead of 1 m/s (the fragments reach the
     # floor at 2-5 m/s; at 1 m/s thrown particles sank up to 3 mm into it): fails earlier, 0.2635 s
     baffle_fracture_dp4_pd5_sm_v3) bf4_case baffle_fracture_dp4_pd5_sm_v3 5e-6 0.01 --set coupling.velocity=step_mean \
-            --set coupling.contact.impact_speed=3 $UNDAMPED ;;
+            --set coupling.contact.impact_speed=3 $UNDAMPED $NARROW_COLLISION ;;
     # Table 9's PD step, step-mean velocity and the case's Kelvin-Voigt damping (the runs above
     # predate it and keep it off): the baffle lands whole instead of shattering from 0.28 s
-    baffle_fracture_dp4_pd5_sm_kv) bf4_case baffle_fracture_dp4_pd5_sm_kv 5e-6 0.01 --set coupling.velocity=step_mean ;;
+    baffle_fracture_dp4_pd5_sm_kv) bf4_case baffle_fracture_dp4_pd5_sm_kv 5e-6 0.01 --set coupling.velocity=step_mean $NARROW_COLLISION ;;
+    # the same with the collision distance 0.8 dp for all pairs (the fluid's far-wall blow-up after
+    # 0.39 s of the run above is the surge packing at 0.5 dp)
+    baffle_fracture_dp4_pd5_sm_kv_c08) bf4_case baffle_fracture_dp4_pd5_sm_kv_c08 5e-6 0.01 --set coupling.velocity=step_mean \
+            --set fluid.collision.wall_distance=0.8 ;;
+    # the case as committed: 0.8 dp for fluid-fluid pairs, 0.5 dp for fluid-wall pairs (the baffle)
+    baffle_fracture_dp4_pd5_sm_kv_c08w05) bf4_case baffle_fracture_dp4_pd5_sm_kv_c08w05 5e-6 0.01 --set coupling.velocity=step_mean ;;
     # elastic baffle (s0 = 1) at the default case's resolution (dp 7.5 mm, dx 4 mm, 3 PD
     # particles through the thickness, lattice centred in it), Table 9's fluid step 2.5e-4 s
     # (at 5e-4 s the fluid blew up after 0.36 s: docs/validation.md), to 0.45 s: the

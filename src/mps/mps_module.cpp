@@ -24,6 +24,9 @@ MpsParams read_mps_params(const ConfigNode& f, const GlobalSettings& g) {
     p.restitution = c->get<double>("restitution", 0.2);
     p.collide_before_pressure = c->get<bool>("before_pressure", true);
     if (p.collision_distance < 0 || p.collision_distance >= 1) c->fail_key("distance", "must lie in [0, 1) (in dp)");
+    p.wall_collision_distance = c->get<double>("wall_distance", p.collision_distance);
+    if (p.wall_collision_distance < 0 || p.wall_collision_distance >= 1)
+      c->fail_key("wall_distance", "must lie in [0, 1) (in dp)");
   }
   p.difference_gradient = f.choice("gradient", {"sum", "difference"}, "sum") == "difference";
   p.extrapolate_wall_pressure = f.choice("wall_pressure", {"ppe", "extrapolate"}, "ppe") == "extrapolate";

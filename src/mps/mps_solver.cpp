@@ -35,17 +35,17 @@ void sort_nearly_sorted(std::uint32_t* b, std::uint32_t* e) {
   }
 }
 // The collision rule for fluid point i over row i of `list` (a Jacobi sweep: reads only the
-// cloud): each approaching pair closer than sqrt(rc2) loses (1 + e) times the approaching part
-// of its relative velocity, half to each of two fluid particles, all of it to the fluid against
-// a wall. Adds the change of i's velocity to du, dv, dw; returns the number of such pairs.
+// cloud): each approaching pair closer than sqrt(rc2) (fluid-fluid) or sqrt(rcw2) (fluid-wall)
+// loses (1 + e) times the approaching part of its relative velocity, half to each of two fluid
+// particles, all of it to the fluid against a wall. Adds the change of i's velocity to du, dv, dw; returns the number of such pairs.
 std::uint32_t collision_change(const Cloud& c, const NeighborList& list, std::size_t i, std::size_t nf, double rc2,
-                               double e, double& du, double& dv, double& dw) {
+                               double rcw2, double e, double& du, double& dv, double& dw) {
   std::uint32_t hits = 0;
   for (std::uint32_t q = list.start[i]; q < list.start[i + 1]; ++q) {
     const std::uint32_t j = list.index[q];
     const double dx = c.x[j] - c.x[i], dy = c.y[j] - c.y[i], dz = c.z[j] - c.z[i];
     const double r2 = dx * dx + dy * dy + dz * dz;
-    if (r2 >= rc2 || r2 == 0.0) continue;
+    if (r2 >= (j < nf ? rc2 : rcw2) || r2 == 0.0) continue;
     const double r = std::sqrt(r2);
     const double nx = dx / r, ny = dy / r, nz = dz / r;
     const double vn = (c.u[i] - c.u[j]) * nx + (c.v[i] - c.v[j]) * ny + (c.w[i] - c.w[j]) * nz;
@@ -570,7 +570,7 @@ void MpsSolver::short_range_pass(double dt) {
   for (std::int64_t k = 0; k < std::int64_t(nr); ++k)
     std::copy(ncol + sr_.start[k], ncol + sr_.start[k] + (narrow_.start[k + 1] - narrow_.start[k]),
               narrow_.index.begin() + narrow_.start[k]);
-  if (prm_.collision_distance > 0 && prm_.collide_before_pressure) {
+  if (collisions_on() && prm_.collide_before_pressure) {
     const std::size_t n = c_.size();
     nref_x_.resize(n), nref_y_.resize(n), nref_z_.resize(n);
 #pragma omp parallel for schedule(static)
@@ -710,7 +710,7 @@ void MpsSolver::step(double dt, PhaseTimers& timers) {
     }
   }
   ensure_lists(timers);  // and at r*
-  if (prm_.collision_distance > 0 && prm_.collide_before_pressure) {
+  if (collisions_on() && prm_.collide_before_pressure) {
     auto timer = timers.scope("mps.collision");
     if (collide_predicted(dt)) ensure_lists(timers);  // r* moved: the Verlet check again
   }
@@ -806,7 +806,7 @@ void MpsSolver::step(double dt, PhaseTimers& timers) {
     for (std::size_t k = nf; k < nr; ++k)
       if (wet_[k]) wpnd[rows_[k] - nf] = pnd_[k];
   }
-  if (prm_.collision_distance > 0) {
+  if (collisions_on()) {
     auto timer = timers.scope("mps.collision");
     collide(dt);
   }
@@ -906,11 +906,12 @@ void MpsSolver::collide(double dt) {
     c_.u[i] = fu[i], c_.v[i] = fv[i], c_.w[i] = fw[i];
   }
   const double rc = prm_.collision_distance * prm_.dp, rc2 = rc * rc, e = prm_.restitution;
+  const double rcw = wall_collision_distance() * prm_.dp, rcw2 = rcw * rcw;
   std::uint64_t hits = 0;
 #pragma omp parallel for schedule(static) reduction(+ : hits)
   for (std::int64_t i = 0; i < std::int64_t(nf); ++i) {
     double du = 0, dv = 0, dw = 0;
-    hits += collision_change(c_, narrow_, std::size_t(i), nf, rc2, e, du, dv, dw);
+    hits += collision_change(c_, narrow_, std::size_t(i), nf, rc2, rcw2, e, du, dv, dw);
     if (du != 0 || dv != 0 || dw != 0) {
       fu[i] += du, fv[i] += dv, fw[i] += dw;
       x[i] += dt * du, y[i] += dt * dv, z[i] += dt * dw;
@@ -930,6 +931,7 @@ void MpsSolver::collide(double dt) {
 bool MpsSolver::collide_predicted(double dt) {
   const std::size_t nf = c_.n_fluid;
   const double rc = prm_.collision_distance * prm_.dp, rc2 = rc * rc, e = prm_.restitution;
+  const double rcw = wall_collision_distance() * prm_.dp, rcw2 = rcw * rcw;
   const double *X = c_.x.data(), *Y = c_.y.data(), *Z = c_.z.data();
   gx_.resize(nf), gy_.resize(nf), gz_.resize(nf);  // the corrections (the gradient's buffers, free here)
   // The last step's short lists (every pair closer than r_pnd at its r*) hold every pair now
@@ -944,14 +946,14 @@ bool MpsSolver::collide_predicted(double dt) {
       const double dx = X[i] - nref_x_[i], dy = Y[i] - nref_y_[i], dz = Z[i] - nref_z_[i];
       d2 = std::max(d2, dx * dx + dy * dy + dz * dz);
     }
-    reuse = rc + 2 * std::sqrt(d2) <= 0.99 * kp_.re;  // a margin for the rounding of r2 < r_pnd^2
+    reuse = std::max(rc, rcw) + 2 * std::sqrt(d2) <= 0.99 * kp_.re;  // a margin for the rounding of r2 < r_pnd^2
   }
   const NeighborList& list = reuse ? narrow_ : sr_;
   std::uint64_t hits = 0;
 #pragma omp parallel for schedule(static) reduction(+ : hits)
   for (std::int64_t i = 0; i < std::int64_t(nf); ++i) {
     double du = 0, dv = 0, dw = 0;
-    hits += collision_change(c_, list, std::size_t(i), nf, rc2, e, du, dv, dw);
+    hits += collision_change(c_, list, std::size_t(i), nf, rc2, rcw2, e, du, dv, dw);
     gx_[i] = du, gy_[i] = dv, gz_[i] = dw;
   }
   if (!hits) return false;

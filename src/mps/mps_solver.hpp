@@ -39,7 +39,8 @@ struct MpsParams {
   bool clamp_negative_pressure = true;  // the gradient sees max(p, 0)
   bool difference_gradient = false;     // Koshizuka's p_j - p_min instead of p_j + p_i
   bool wall_wall_coupling = true;       // wall-wall pairs in the PPE Laplacian
-  double collision_distance = 0.5;      // in dp; 0 = no collision model
+  double collision_distance = 0.5;      // in dp, fluid-fluid pairs; 0 = none
+  double wall_collision_distance = -1;  // in dp, fluid-wall pairs; < 0: collision_distance
   double restitution = 0.2;
   bool collide_before_pressure = true;  // the collision model also on (u*, r*), before the PPE
   bool extrapolate_wall_pressure = false;  // walls and dummies: Adami extrapolation from the fluid
@@ -127,6 +128,11 @@ class MpsSolver {
   void scatter_pressure(const std::vector<double>& x);
   void remove_escaped();
   void collide(double dt);
+  // The fluid-wall collision distance (dp): its own where the case sets one, else the fluid's.
+  double wall_collision_distance() const {
+    return prm_.wall_collision_distance >= 0 ? prm_.wall_collision_distance : prm_.collision_distance;
+  }
+  bool collisions_on() const { return prm_.collision_distance > 0 || wall_collision_distance() > 0; }
   bool collide_predicted(double dt);
 
   MpsParams prm_;

@@ -60,6 +60,9 @@ expect module-required 1 "key 'fluid.spacing': required key is missing (found 's
 sed 's/^  density: /  densty: /' "$src/cases/hydrostatic_tank.yaml" >"$tmp/fluid_optional.yaml"
 expect module-misspelt 1 "key 'fluid.densty': unknown key (did you mean 'density'?)" -- check "$tmp/fluid_optional.yaml"
 expect module-spacing 1 "key 'fluid.spacing': must be positive" -- check "$src/cases/hydrostatic_tank.yaml" --set fluid.spacing=-0.01
+sed 's/^\(  collision: {.*wall_distance: \)0.5}/\11.5}/' "$src/cases/dam_break_column.yaml" >"$tmp/wall_distance.yaml"
+line=$(grep -n '^  collision: {' "$src/cases/dam_break_column.yaml" | cut -d: -f1)
+expect collision-wall-distance 1 "wall_distance.yaml:$line: key 'fluid.collision.wall_distance': must lie in [0, 1) (in dp)" -- check "$tmp/wall_distance.yaml"
 
 if [ "$fails" -ne 0 ]; then
   echo "$fails checks failed"

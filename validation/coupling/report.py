@@ -940,6 +940,11 @@ def main():
            "baffle with fracture, dp 4 mm, PD step 5e-6 s, step-mean velocity, contact for 3 m/s", s0=0.127)
     baffle(out, root, rows, figdir, "baffle_fracture_dp4_pd5_sm_kv",
            "baffle with fracture, dp 4 mm, PD step 5e-6 s, step-mean velocity, Kelvin-Voigt", s0=0.127)
+    baffle(out, root, rows, figdir, "baffle_fracture_dp4_pd5_sm_kv_c08",
+           "baffle with fracture, dp 4 mm, PD step 5e-6 s, step-mean velocity, Kelvin-Voigt, collision 0.8 dp", s0=0.127)
+    baffle(out, root, rows, figdir, "baffle_fracture_dp4_pd5_sm_kv_c08w05",
+           "baffle with fracture, dp 4 mm, PD step 5e-6 s, step-mean velocity, Kelvin-Voigt, collision 0.8 / wall 0.5 dp",
+           s0=0.127)
     baffle(out, root, rows, figdir, "default", "default case (coarse baffle)")
     elastic_baffle(out, root, rows, figdir)
     elastic_baffle(out, root, rows, figdir, "elastic_baffle_dp5", "elastic baffle, dp 5 mm")
