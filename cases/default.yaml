@@ -1,9 +1,11 @@
 # The quick-start case: a dam break breaks an elastic baffle (coarse 3D MPS-PD with
-# fracture and contact; 24 s wall on this project's 2 cores, 2026-12-22; damage from
-# t = 0.1825 s, the root cracks through and the baffle folds onto the floor: P2 reverses at
-# 0.3075 s, the paper's 0.301 s; no fluid particle inside the baffle; 1369 bonds broken by
-# the end; docs/validation.md, "Coupling"). It is cases/elastic_baffle_fracture.yaml
-# (paper section 3.3.4, Table 9, baffle 0.012 m thick) at a coarse resolution:
+# fracture and contact; 22 s wall on this project's 2 idle cores, 2026-12-22 session 11;
+# damage from t = 0.18 s, the root cracks through and the baffle folds onto the floor: P2
+# down to -72 mm (lying flat: -74 mm) at 0.265 s, then bouncing about -70 mm; a particle
+# first within contact range of the tank at 0.31 s, the paper's contact 0.301 s; no fluid
+# particle inside the baffle; 1533 bonds broken by the end; docs/validation.md, "Coupling").
+# It is cases/elastic_baffle_fracture.yaml (paper section 3.3.4, Table 9, baffle 0.012 m
+# thick) at a coarse resolution:
 # fluid dp = 7.5 mm (the paper: 2 mm; 8 particles across the 0.06 m tank, two layers of
 # MPS structural particles inside the baffle), PD dx = 4 mm (1.5 mm; 3 PD particles
 # through the thickness, lattice origin shifted to fit the baffle); fluid step 5e-4 s (the

@@ -29,7 +29,11 @@
 # With the Kelvin-Voigt damping below, PD step 5e-6 s and coupling.velocity=step_mean
 # (baffle_fracture_dp4_pd5_sm_kv, 30 min on 2 cores to 0.449 s): damage from 0.1875 s, the
 # baffle detaches at the root and lands whole on the floor at 0.30 s (P2 -70.8 mm; lying flat
-# -74 mm) and lies there; no fluid inside. docs/validation.md, "Coupling".
+# -74 mm) and lies there; no fluid inside; the fluid's far-wall run-up blew up locally from
+# 0.39 s (the surge packing). With the collision distances below (baffle_fracture_dp4_pd5_sm_kv_c08w05,
+# 2026-12-22): damage from 0.185 s, detached at 0.26 s, on the floor from 0.30 s (P2 -71.7 mm),
+# no fluid inside; the fragment, carried along the floor, shatters near the far wall at 0.40 s
+# and the run stops at 0.412 s. docs/validation.md, "Coupling".
 name: elastic_baffle_fracture
 description: Dam break breaking an elastic baffle (MPS-PD, Table 9, s0 = 0.127)
 domain: {min: [-0.05, -0.05, -0.05], max: [0.64, 0.11, 0.5]}
@@ -50,8 +54,9 @@ fluid:
   # floor is all free surface (p = 0), so only the collision model keeps its particles apart;
   # at 0.5 dp it packed to 2-20x n0 and blew up at the far wall at 0.39 s (dp 4 mm, no baffle);
   # at 0.8 dp it stays below 1.2 n0 and smooth to 0.45 s. Fluid-wall pairs keep 0.5 dp: the
-  # baffle's MPS particles take no reaction from the collision model, and at 0.8 dp they held
-  # the water off the baffle (tip -6 % at 0.20 s). docs/mps.md, "Collision distance and thin sheets".
+  # baffle's MPS particles take no reaction from the collision model, and 0.8 dp there held
+  # water off the baffle (tip at 0.20 s: 39.5 mm; with 0.5 dp for fluid-wall pairs 41.0 mm, with
+  # 0.5 dp for all 42.2 mm). docs/mps.md, "Collision distance and thin sheets".
   collision: {distance: 0.8, wall_distance: 0.5}
   escape: remove
 structures:
