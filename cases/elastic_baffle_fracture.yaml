@@ -32,8 +32,8 @@
 # -74 mm) and lies there; no fluid inside; the fluid's far-wall run-up blew up locally from
 # 0.39 s (the surge packing). With the collision distances below (baffle_fracture_dp4_pd5_sm_kv_c08w05,
 # 2026-12-22): damage from 0.185 s, detached at 0.26 s, on the floor from 0.30 s (P2 -71.7 mm),
-# no fluid inside; the fragment, carried along the floor, shatters near the far wall at 0.40 s
-# and the run stops at 0.412 s. docs/validation.md, "Coupling".
+# no fluid inside; the fragment, carried along the floor to x = 0.51 m, shatters at 0.40 s and
+# the run stops at 0.412 s. docs/validation.md, "Coupling".
 name: elastic_baffle_fracture
 description: Dam break breaking an elastic baffle (MPS-PD, Table 9, s0 = 0.127)
 domain: {min: [-0.05, -0.05, -0.05], max: [0.64, 0.11, 0.5]}
