@@ -37,7 +37,8 @@ void sort_nearly_sorted(std::uint32_t* b, std::uint32_t* e) {
 // The collision rule for fluid point i over row i of `list` (a Jacobi sweep: reads only the
 // cloud): each approaching pair closer than sqrt(rc2) (fluid-fluid) or sqrt(rcw2) (fluid-wall)
 // loses (1 + e) times the approaching part of its relative velocity, half to each of two fluid
-// particles, all of it to the fluid against a wall. Adds the change of i's velocity to du, dv, dw; returns the number of such pairs.
+// particles, all of it to the fluid against a wall. Adds the change of i's velocity to du, dv,
+// dw; returns the number of such pairs.
 std::uint32_t collision_change(const Cloud& c, const NeighborList& list, std::size_t i, std::size_t nf, double rc2,
                                double rcw2, double e, double& du, double& dv, double& dw) {
   std::uint32_t hits = 0;
