@@ -21,7 +21,11 @@ fluid:
       layers: 3
     - box: {min: [0.6635, 0.2955, 0], max: [0.8245, 0.6985, 0.161]}
       layers: 3
-  ppe: {gamma: 0.01, tolerance: 1.0e-4, preconditioner: twolevel, max_iterations: 1000}
+  # coarse_interval 4: the two-level preconditioner's coarse factor is built every 4th step and
+  # kept between (docs/mps.md, "PPE"): 8.7 PPE iterations a step instead of 8.3, 2 s less of 48 s
+  # on the benchmark (docs/performance.md, session 12); the solver's default is 1 (the coupled
+  # default case took 6 % more iterations with 4 and was no faster).
+  ppe: {gamma: 0.01, tolerance: 1.0e-4, preconditioner: twolevel, coarse_interval: 4, max_iterations: 1000}
   escape: remove
 probes:
   - {name: P1, kind: field, body: fluid, field: pressure, at: [0.8245, 0.497, 0.021]}

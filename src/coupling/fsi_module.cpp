@@ -205,6 +205,7 @@ class FsiModule : public Module {
     out["mps.ppe_iterations"] = double(t.ppe_iterations);
     out["mps.ppe_nonconverged"] = double(t.ppe_nonconverged);
     out["mps.removed_particles"] = double(t.removed);
+    out["mps.ppe_preconditioner_builds"] = double(t.preconditioner_builds);
     std::uint64_t broken = 0;
     std::size_t fragments = 0, fallbacks = 0, dropped = 0, loose = 0;
     for (const auto& L : links_) {
@@ -254,10 +255,11 @@ class FsiModule : public Module {
     return d;
   }
 
-  // Bond flags and energy accumulators, as the PD module keeps them; the MPS totals.
+  // Bond flags and energy accumulators, as the PD module keeps them; the MPS totals and PPE solver state.
   void save_state(std::ostream& out) const override {
     const mps::MpsTotals& t = fluid_->totals();
     out.write(reinterpret_cast<const char*>(&t), sizeof t);
+    fluid_->pressure_solver().save_state(out);  // a kept preconditioner (the same bits after a restart)
     for (const auto& b : pd_.bodies()) {
       const auto& f = b.bonds();
       put(out, std::uint64_t(f.bonds()));
@@ -272,6 +274,8 @@ class FsiModule : public Module {
   void load_state(std::istream& in) override {
     mps::MpsTotals& t = fluid_->totals();
     in.read(reinterpret_cast<char*>(&t), sizeof t);
+    if (in.gcount() != std::streamsize(sizeof t)) throw RunError("fsi: checkpoint state is truncated");
+    fluid_->pressure_solver().load_state(in);
     for (auto& b : pd_.bodies()) {
       if (b.bonds().particles() != b.particles().size()) b.build_bonds();
       std::uint64_t count = 0, broken = 0;

@@ -42,6 +42,8 @@ MpsParams read_mps_params(const ConfigNode& f, const GlobalSettings& g) {
     p.solver = ppe->choice("solver", {"cg"}, "cg");
     p.preconditioner = ppe->choice("preconditioner", {"jacobi", "twolevel", "sgs", "ic", "none"}, "twolevel");
     p.coarse_cell = ppe->positive("coarse_cell", 4.0);
+    p.coarse_interval = ppe->get<int>("coarse_interval", 1);
+    if (p.coarse_interval < 1) ppe->fail_key("coarse_interval", "must be at least 1 (1: a new coarse factor every step)");
     p.tolerance = ppe->positive("tolerance", 1e-6);
     p.max_iterations = ppe->get<int>("max_iterations", 2000);
     if (p.max_iterations < 1) ppe->fail_key("max_iterations", "must be at least 1");
@@ -111,16 +113,21 @@ class MpsModule : public Module {
     out["mps.removed_particles"] = double(t.removed);
     out["mps.collisions"] = double(t.collisions);
     out["mps.list_builds"] = double(t.list_builds);
+    out["mps.ppe_preconditioner_builds"] = double(t.preconditioner_builds);
   }
   void save_state(std::ostream& out) const override {
     const MpsTotals& t = s_->totals();
     out.write(reinterpret_cast<const char*>(&t), sizeof t);
+    s_->pressure_solver().save_state(out);  // a kept preconditioner (the same bits after a restart)
   }
   void load_state(std::istream& in) override {
     MpsTotals& t = s_->totals();
     in.read(reinterpret_cast<char*>(&t), sizeof t);
     // The totals are stored as one raw record: a record of another size was written by another build.
-    if (in.gcount() != std::streamsize(sizeof t) || in.peek() != std::char_traits<char>::eof())
+    if (in.gcount() != std::streamsize(sizeof t))
+      throw InputError("checkpoint: the MPS module's state has the wrong size (written by another mpspd build?)");
+    s_->pressure_solver().load_state(in);
+    if (in.peek() != std::char_traits<char>::eof())
       throw InputError("checkpoint: the MPS module's state has the wrong size (written by another mpspd build?)");
   }
 

@@ -764,8 +764,13 @@ void MpsSolver::step(double dt, PhaseTimers& timers) {
   SolveStats st;
   {
     auto s = timers.scope("mps.ppe_solve");
+    // The coarse factor at every coarse_interval-th step (and wherever the grid of aggregates
+    // changed): a function of the step count, which a checkpoint keeps, with the factor itself,
+    // so a restart repeats the same bits.
+    solver_->allow_reuse(tot_.steps % prm_.coarse_interval != 0);
     st = solver_->solve(a_, rhs_, sol_, prm_.tolerance, prm_.max_iterations);
   }
+  tot_.preconditioner_builds += st.preconditioner_built;
   tot_.ppe_iterations += st.iterations;
   tot_.last_iterations = st.iterations;
   tot_.last_residual = st.residual;

@@ -36,6 +36,7 @@ struct MpsParams {
   int max_iterations = 2000;
   std::string solver = "cg", preconditioner = "twolevel";
   double coarse_cell = 4.0;       // in dp: aggregate (cell) edge of the two-level preconditioner
+  int coarse_interval = 1;        // steps between coarse factorisations of the two-level preconditioner
   bool clamp_negative_pressure = true;  // the gradient sees max(p, 0)
   bool difference_gradient = false;     // Koshizuka's p_j - p_min instead of p_j + p_i
   bool wall_wall_coupling = true;       // wall-wall pairs in the PPE Laplacian
@@ -66,6 +67,7 @@ struct MpsTotals {
   double last_residual = 0;
   std::int64_t last_unknowns = 0;
   std::int64_t last_nonzeros = 0;  // off-diagonal entries + diagonal of the last PPE matrix
+  std::int64_t preconditioner_builds = 0;  // solves that set the preconditioner up from their matrix
 };
 
 /// Support of the wall-pressure extrapolation, in dp: every wall or dummy particle within
@@ -84,6 +86,8 @@ class MpsSolver {
   const LatticeConstants& pnd_constants() const { return kp_; }
   const LatticeConstants& lap_constants() const { return kl_; }
   MpsTotals& totals() { return tot_; }
+  PressureSolver& pressure_solver() { return *solver_; }
+  const PressureSolver& pressure_solver() const { return *solver_; }
   const MpsTotals& totals() const { return tot_; }
 
   /// Appends fluid particles at rest.

@@ -95,6 +95,8 @@ void geometric_groups(const double* x, const double* y, const double* z, std::si
   }
   a.n_groups = g;
   a.group_first.resize(g);
+  a.group_key.resize(g);
+  a.group_grid = {double(dim[0]), double(dim[1]), double(dim[2]), edge, lo[0], lo[1], lo[2]};
   // Points closer than `reach` lie at most r cells apart along each axis: the lowest key a
   // group can couple to is that of its cell shifted by r along all three axes.
   const std::int64_t r = std::int64_t(std::ceil(reach / edge));
@@ -103,6 +105,7 @@ void geometric_groups(const double* x, const double* y, const double* z, std::si
     const std::int64_t k = std::int64_t(key), i0 = k / (d1 * d2), i1 = (k / d2) % d1, i2 = k % d2;
     const std::int64_t low = std::max<std::int64_t>(0, ((i0 - r) * d1 + (i1 - r)) * d2 + (i2 - r));
     a.group_first[cell[key]] = cell[std::size_t(low)];
+    a.group_key[cell[key]] = key;
   }
 #pragma omp parallel for schedule(static)
   for (std::int64_t u = 0; u < std::int64_t(n); ++u) a.group[std::size_t(u)] = cell[a.group[std::size_t(u)]];

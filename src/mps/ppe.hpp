@@ -4,6 +4,7 @@
 // term out is a zero-gradient condition through the wall), Dirichlet p = 0 on the
 // free surface, plus a small compressibility term on the diagonal so that a fluid
 // cluster with no free-surface particle still gives a regular system.
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -40,6 +41,10 @@ struct PpeMatrix {
   /// group_first[c]: no unknown of aggregate c couples to an aggregate below it (the envelope).
   std::vector<std::uint32_t> group, group_first;
   std::size_t n_groups = 0;
+  /// group_key[c]: the cell of aggregate c in the grid group_grid (its cell counts, edge and
+  /// origin), so that a solver can tell whether two matrices have the same aggregates.
+  std::vector<std::uint64_t> group_key;
+  std::array<double, 7> group_grid{};
   std::size_t nonzeros() const;  // off-diagonal entries in use, plus the diagonal
   /// y = A x (from the full rows where present, else from the upper triangle).
   void multiply(const double* x, double* y) const;

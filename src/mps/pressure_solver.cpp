@@ -1,5 +1,11 @@
 #include "mps/pressure_solver.hpp"
 
+#include <array>
+#include <istream>
+#include <ostream>
+
+#include "core/binary_io.hpp"
+
 #include <Eigen/IterativeLinearSolvers>
 #include <algorithm>
 #include <bit>
@@ -51,15 +57,33 @@ class OwnCg : public PressureSolver {
     const bool given = a.has_upper();
     if ((sgs || !given) && !a.has_rows()) throw std::invalid_argument("PPE solver: the matrix has no full rows");
     const bool two = pre_ == Pre::kTwoLevel;
-    if (two && (a.group.size() != n || a.n_groups == 0))
+    if (two && (a.group.size() != n || a.n_groups == 0 || a.group_key.size() != a.n_groups))
       throw std::invalid_argument("two-level PPE preconditioner: the matrix has no aggregates");
     const std::size_t nc = two ? a.n_groups : 0;
     if (two) {
       if (a.group_first.size() != nc) throw std::invalid_argument("two-level PPE preconditioner: no envelope");
-      gstart_.resize(nc + 1), grows_.resize(n), eoff_.resize(nc + 1), rc_.resize(nc);
-      fenv_.assign(a.group_first.begin(), a.group_first.end());
+      // Keep the coarse factor of an earlier solve where allowed and the grid of cells is the same:
+      // an unknown whose cell the factor has takes that aggregate, one in a new cell none (Jacobi
+      // alone there); both sets of cells are numbered in key order, so a merge matches them.
+      reuse_ = may_reuse_ && coarse_ok_ && ggrid_ == a.group_grid;
+      if (!reuse_) {
+        fenv_.assign(a.group_first.begin(), a.group_first.end());
+        gkey_.assign(a.group_key.begin(), a.group_key.end());
+        ggrid_ = a.group_grid;
+      }
+      const std::size_t ncf = fenv_.size();
+      map_.resize(nc);
+      for (std::size_t c = 0, f = 0; c < nc; ++c) {
+        while (f < ncf && gkey_[f] < a.group_key[c]) ++f;
+        map_[c] = std::uint32_t(f < ncf && gkey_[f] == a.group_key[c] ? f : ncf);
+      }
+      fgrp_.resize(n);
+      for (std::size_t i = 0; i < n; ++i) fgrp_[i] = map_[a.group[i]];
+      gstart_.resize(ncf + 2), grows_.resize(n), eoff_.resize(ncf + 1), rc_.resize(ncf + 1);
+      rc_[ncf] = 0.0;  // the aggregate "none": no correction
     }
-    const std::uint32_t* grp = a.group.data();
+    const std::size_t ncf = two ? fenv_.size() : 0;
+    const std::uint32_t* grp = fgrp_.data();
     double* rc = rc_.data();
     const std::int64_t nb = std::int64_t((n + kBlock - 1) / kBlock);
     r_.resize(n), z_.resize(n), p_.resize(n), q_.resize(n), inv_.resize(n);
@@ -164,7 +188,7 @@ class OwnCg : public PressureSolver {
     auto coarse = [&]() {
       if (!coarse_ok_) return;
 #pragma omp for schedule(static)
-      for (std::int64_t c = 0; c < std::int64_t(nc); ++c) {
+      for (std::int64_t c = 0; c < std::int64_t(ncf); ++c) {
         double s = 0;
         for (std::uint32_t e = gstart_[c]; e < gstart_[c + 1]; ++e) s += r[grows_[e]];
         rc[c] = s;
@@ -317,6 +341,7 @@ class OwnCg : public PressureSolver {
 #pragma omp single nowait
       bb = bb_l;
     }
+    st.preconditioner_built = !(two && reuse_);
     if (bb == 0) return st.converged = true, st;
     st.iterations = it;
     st.residual = std::sqrt(rr / bb);
@@ -349,26 +374,59 @@ class OwnCg : public PressureSolver {
   std::vector<double> part_env_;           // one copy of env_ a chunk
   bool chunk_inside_[kCoarseChunks] = {};
   bool coarse_ok_ = false;
+  // Keeping the factor: allowed by the caller, done in this solve, the aggregates it was built on.
+  bool may_reuse_ = false, reuse_ = false;
+  std::vector<std::uint64_t> gkey_;
+  std::array<double, 7> ggrid_{};
+  std::vector<std::size_t> cursor_;
+  std::vector<std::uint32_t> map_, fgrp_;  // aggregate of the matrix -> of the factor; per unknown
+
+ public:
+  void allow_reuse(bool may) override { may_reuse_ = may; }
+  // The factor and what it was built on; the rest is rebuilt by every solve.
+  void save_state(std::ostream& out) const override {
+    put_raw(out, std::uint8_t(coarse_ok_));
+    put_raw(out, ggrid_);
+    put_vector(out, fenv_), put_vector(out, gkey_), put_vector(out, eoff_), put_vector(out, env_);
+  }
+  void load_state(std::istream& in) override {
+    std::uint8_t ok = 0;
+    take_raw(in, ok, "mps (PPE solver)");
+    take_raw(in, ggrid_, "mps (PPE solver)");
+    take_vector(in, fenv_, "mps (PPE solver)"), take_vector(in, gkey_, "mps (PPE solver)");
+    take_vector(in, eoff_, "mps (PPE solver)"), take_vector(in, env_, "mps (PPE solver)");
+    const bool none = fenv_.empty() && gkey_.empty() && !ok;  // no coarse factor yet (or not this preconditioner)
+    if (!none && (eoff_.size() != fenv_.size() + 1 || gkey_.size() != fenv_.size() ||
+                  (ok && env_.size() != eoff_.back() + 1)))
+      throw RunError("mps (PPE solver): checkpoint state is damaged (inconsistent coarse factor)");
+    coarse_ok_ = ok != 0;
+  }
 };
 
 // Called by all threads of the solve's parallel region, after the upper triangle is extracted.
 template <class Col>
 void OwnCg::coarse_setup(const PpeMatrix& a, const std::uint32_t* ub, const std::uint32_t* ue, const Col* uc,
                          const float* uv) {
-  const std::size_t n = a.n, nc = a.n_groups;
-  const std::uint32_t* grp = a.group.data();
+  // The unknowns of each aggregate of the factor (the last bucket: those of none); built, the
+  // factor's aggregates are the matrix's own (fgrp_ = group).
+  const std::size_t n = a.n, nc = fenv_.size();
+  const std::uint32_t* grp = fgrp_.data();
 #pragma omp single
   {
     std::fill(gstart_.begin(), gstart_.end(), 0u);
     for (std::size_t i = 0; i < n; ++i) ++gstart_[grp[i] + 1];
-    for (std::size_t c = 0; c < nc; ++c) gstart_[c + 1] += gstart_[c];
-    std::copy(gstart_.begin(), gstart_.end() - 1, eoff_.begin());  // fill cursors
-    for (std::size_t i = 0; i < n; ++i) grows_[eoff_[grp[i]]++] = std::uint32_t(i);
-    eoff_[0] = 0;
-    for (std::size_t c = 0; c < nc; ++c) eoff_[c + 1] = eoff_[c] + (c - fenv_[c] + 1);
-    env_.resize(eoff_[nc] + 1);  // the last slot takes the pairs inside one aggregate (unused)
-    part_env_.assign(kCoarseChunks * env_.size(), 0.0);
+    for (std::size_t c = 0; c <= nc; ++c) gstart_[c + 1] += gstart_[c];
+    cursor_.assign(gstart_.begin(), gstart_.end() - 1);
+    for (std::size_t i = 0; i < n; ++i) grows_[cursor_[grp[i]]++] = std::uint32_t(i);
+    if (!reuse_) {
+      eoff_[0] = 0;
+      for (std::size_t c = 0; c < nc; ++c) eoff_[c + 1] = eoff_[c] + (c - fenv_[c] + 1);
+      env_.resize(eoff_[nc] + 1);  // the last slot takes the pairs inside one aggregate (unused)
+      part_env_.assign(kCoarseChunks * env_.size(), 0.0);
+    }
   }
+  if (reuse_) return;  // the factor of an earlier solve (the same on every thread: a shared flag)
+  grp = a.group.data();
   // Lower part of Ac from the upper triangle of A: a pair in aggregates (c, g) goes to row
   // max(c, g), column min(c, g); a pair inside one aggregate counts twice on its diagonal.
   // Consecutive entries mostly share an aggregate (cell-ordered unknowns): summed in a register,
@@ -478,8 +536,12 @@ void OwnCg::coarse_setup(const PpeMatrix& a, const std::uint32_t* ub, const std:
       double* lc = env + eoff_[c] - fenv_[c];
       for (std::size_t j = fenv_[c]; j <= c; ++j) {
         const double* lj = env + eoff_[j] - fenv_[j];
-        double s = lc[j];
-        for (std::size_t k = std::max(fenv_[c], fenv_[j]); k < j; ++k) s -= lc[k] * lj[k];
+        // Dot products in SIMD lanes (a fixed order: the same bits on any thread count).
+        double s = 0;
+        const std::size_t k0 = std::max(fenv_[c], fenv_[j]);
+#pragma omp simd reduction(+ : s)
+        for (std::size_t k = k0; k < j; ++k) s += lc[k] * lj[k];
+        s = lc[j] - s;
         if (j < c) lc[j] = s / lj[j];
         else if (s > 0) lc[c] = std::sqrt(s);
         else coarse_ok_ = false;  // not positive (rounding on a near-singular Ac): Jacobi alone
@@ -493,9 +555,10 @@ void OwnCg::envelope_solve(double* b) const {
   const std::size_t nc = fenv_.size();
   for (std::size_t c = 0; c < nc; ++c) {
     const double* lc = env_.data() + eoff_[c] - fenv_[c];
-    double s = b[c];
-    for (std::size_t k = fenv_[c]; k < c; ++k) s -= lc[k] * b[k];
-    b[c] = s / lc[c];
+    double s = 0;
+#pragma omp simd reduction(+ : s)
+    for (std::size_t k = fenv_[c]; k < c; ++k) s += lc[k] * b[k];
+    b[c] = (b[c] - s) / lc[c];
   }
   for (std::size_t c = nc; c-- > 0;) {
     const double* lc = env_.data() + eoff_[c] - fenv_[c];

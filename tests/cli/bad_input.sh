@@ -63,6 +63,9 @@ expect module-spacing 1 "key 'fluid.spacing': must be positive" -- check "$src/c
 sed 's/^\(  collision: {.*wall_distance: \)0.5}/\11.5}/' "$src/cases/dam_break_column.yaml" >"$tmp/wall_distance.yaml"
 line=$(grep -n '^  collision: {' "$src/cases/dam_break_column.yaml" | cut -d: -f1)
 expect collision-wall-distance 1 "wall_distance.yaml:$line: key 'fluid.collision.wall_distance': must lie in [0, 1) (in dp)" -- check "$tmp/wall_distance.yaml"
+sed 's/coarse_interval: 4,/coarse_interval: 0,/' "$src/cases/dam_break_obstacle.yaml" >"$tmp/coarse_interval.yaml"
+line=$(grep -n '^  ppe: {' "$src/cases/dam_break_obstacle.yaml" | cut -d: -f1)
+expect coarse-interval 1 "coarse_interval.yaml:$line: key 'fluid.ppe.coarse_interval': must be at least 1" -- check "$tmp/coarse_interval.yaml"
 
 if [ "$fails" -ne 0 ]; then
   echo "$fails checks failed"

@@ -73,6 +73,10 @@ check_case fsi cases/default.yaml 0.05 0.025 --set output.interval=0.0125
 # particles by the restored displacement (before 2026-12-22 it put them back at their
 # reference positions for the first fluid step).
 check_case fsi_fracture cases/default.yaml 0.24 0.2 --set output.interval=0.02
+# The two-level preconditioner keeping its coarse factor between builds (every 3rd step: the
+# restart falls between two builds): the factor travels in the checkpoint.
+check_case fsi_coarse_kept cases/default.yaml 0.05 0.025 --set output.interval=0.0125 \
+  --set fluid.ppe.coarse_interval=3
 check_interrupt mps cases/hydrostatic_tank.yaml --set fluid.spacing=0.02 --set time.end=0.2 \
   --set output.interval=0.1 --set output.probe_interval=0.004
 

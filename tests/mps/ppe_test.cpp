@@ -10,6 +10,7 @@
 #include <cmath>
 #include <map>
 #include <random>
+#include <sstream>
 #include <stdexcept>
 #include <utility>
 #include <vector>
@@ -253,4 +254,89 @@ TEST(MpsPpe, GeometricGroupsAreCellsInOrderAndTheirEnvelopeHoldsEveryCoupling) {
       EXPECT_LE(a.group_first[hi], lo);
       EXPECT_LE(a.group_first[hi], hi);
     }
+}
+
+namespace {
+// |b - A x| / |b| from the matrix itself (not from the solver's own recurrence).
+double relative_residual(const PpeMatrix& a, const std::vector<double>& b, const std::vector<double>& x) {
+  std::vector<double> r(a.n);
+  a.multiply(x.data(), r.data());
+  double rr = 0, bb = 0;
+  for (std::size_t i = 0; i < r.size(); ++i) rr += (b[i] - r[i]) * (b[i] - r[i]), bb += b[i] * b[i];
+  return std::sqrt(rr / bb);
+}
+}  // namespace
+
+// The two-level solver keeps its coarse factor only where the caller allows it and the
+// aggregates are cells of the same grid; a kept factor (of a nearby matrix, or of other cells
+// of that grid: unknowns in cells it lacks get Jacobi alone) still gives the tolerance.
+TEST(MpsPpe, TwoLevelKeepsItsCoarseFactorOnlyOnTheSameGrid) {
+  Block b(10), shifted(10, 2.0e4);  // the same points and aggregates, another diagonal
+  ASSERT_EQ(b.a.group_key, shifted.a.group_key);
+  std::vector<double> rhs(b.a.n, 1000.0);
+  auto s = make_pressure_solver("cg", "twolevel");
+  std::vector<double> x(b.a.n, 0.0);
+  s->allow_reuse(true);  // nothing to keep yet: built
+  EXPECT_TRUE(s->solve(b.a, rhs, x, 1e-8, 5000).preconditioner_built);
+  s->allow_reuse(false);
+  EXPECT_TRUE(s->solve(shifted.a, rhs, x, 1e-8, 5000).preconditioner_built);
+  s->allow_reuse(true);
+  std::fill(x.begin(), x.end(), 0.0);
+  const SolveStats kept = s->solve(b.a, rhs, x, 1e-8, 5000);  // with the factor of `shifted`
+  EXPECT_FALSE(kept.preconditioner_built);
+  EXPECT_TRUE(kept.converged);
+  EXPECT_LT(relative_residual(b.a, rhs, x), 2e-8);
+  // Aggregates in partly other cells of the same grid (the upper unknowns a cell higher, some
+  // in cells the factor lacks): kept, and the tolerance reached.
+  const Aabb box{{-kDp, -kDp, -kDp}, {10 * kDp, 10 * kDp, 20 * kDp}};
+  std::vector<double> ux, uy, uz;
+  for (std::uint32_t i : b.row_of_unknown) ux.push_back(b.c.x[i]), uy.push_back(b.c.y[i]), uz.push_back(b.c.z[i]);
+  std::vector<std::uint32_t> scratch;
+  PpeMatrix base = b.a, moved = b.a;
+  geometric_groups(ux.data(), uy.data(), uz.data(), ux.size(), box, 4 * kDp, b.lap.re, scratch, base);
+  for (std::size_t u = 0; u < uz.size(); ++u) uz[u] += uz[u] > 0.035 ? 0.08 : 0.0;
+  geometric_groups(ux.data(), uy.data(), uz.data(), ux.size(), box, 4 * kDp, b.lap.re, scratch, moved);
+  ASSERT_EQ(moved.group_grid, base.group_grid);
+  ASSERT_NE(moved.group_key, base.group_key);
+  s->allow_reuse(false);
+  EXPECT_TRUE(s->solve(base, rhs, x, 1e-8, 5000).preconditioner_built);
+  s->allow_reuse(true);
+  std::fill(x.begin(), x.end(), 0.0);
+  const SolveStats partly = s->solve(moved, rhs, x, 1e-8, 5000);
+  EXPECT_FALSE(partly.preconditioner_built);
+  EXPECT_LT(relative_residual(moved, rhs, x), 2e-8);
+  // Cells of another grid (aggregates of 3 dp): built again, though allowed to keep.
+  PpeMatrix other = b.a;
+  for (std::size_t u = 0; u < ux.size(); ++u) uz[u] = b.c.z[b.row_of_unknown[u]];
+  geometric_groups(ux.data(), uy.data(), uz.data(), ux.size(), box, 3 * kDp, b.lap.re, scratch, other);
+  std::fill(x.begin(), x.end(), 0.0);
+  const SolveStats rebuilt = s->solve(other, rhs, x, 1e-8, 5000);
+  EXPECT_TRUE(rebuilt.preconditioner_built);
+  EXPECT_LT(relative_residual(other, rhs, x), 2e-8);
+}
+
+// A kept factor travels through save_state / load_state: a solver restored from it solves
+// the next system with the same bits and iterations as the one that never stopped.
+TEST(MpsPpe, TwoLevelStateRoundTripsThroughACheckpoint) {
+  Block b(10), shifted(10, 2.0e4);
+  std::vector<double> rhs(b.a.n, 1000.0), x0(b.a.n, 0.0);
+  auto first = make_pressure_solver("cg", "twolevel");
+  first->solve(shifted.a, rhs, x0, 1e-8, 5000);
+  std::stringstream state;
+  first->save_state(state);
+  auto second = make_pressure_solver("cg", "twolevel");
+  second->load_state(state);
+  EXPECT_EQ(state.peek(), std::char_traits<char>::eof());  // read exactly what was written
+  std::vector<double> xa(b.a.n, 0.0), xb(b.a.n, 0.0);
+  first->allow_reuse(true), second->allow_reuse(true);
+  const SolveStats sa = first->solve(b.a, rhs, xa, 1e-8, 5000), sb = second->solve(b.a, rhs, xb, 1e-8, 5000);
+  EXPECT_FALSE(sa.preconditioner_built);
+  EXPECT_FALSE(sb.preconditioner_built);
+  EXPECT_EQ(sa.iterations, sb.iterations);
+  EXPECT_EQ(xa, xb);
+  // A damaged state is reported, not used.
+  std::string bytes = state.str();
+  bytes.resize(bytes.size() / 2);
+  std::stringstream cut(bytes);
+  EXPECT_THROW(make_pressure_solver("cg", "twolevel")->load_state(cut), std::exception);
 }
