@@ -61,7 +61,17 @@ void PdSolver::initialize(double time) {
     if (b.model_ == Model::osb) b.deviatoric_scale_ = deviatoric_scale(b);
     refresh_bond_data(b, true);
     if (b.model_ == Model::osb) build_groups(b);
+    // A restart (load_state recorded the initial energy) continues with the checkpoint's
+    // acceleration: the forces that depend on velocity (Kelvin-Voigt and contact dashpots) saw the
+    // half-step velocities when it was computed, and recomputed from the full-step ones here they
+    // would differ, and the restarted run with them.
+    const bool restarting = b.energy_.initial_recorded;
+    std::vector<double> kept;
+    if (restarting)
+      for (int c = 0; c < 3; ++c) kept.insert(kept.end(), b.set_.real(b.f_acc, c), b.set_.real(b.f_acc, c) + n);
     compute_forces(b);
+    if (restarting)
+      for (int c = 0; c < 3; ++c) std::copy(kept.begin() + c * n, kept.begin() + (c + 1) * n, b.set_.real(b.f_acc, c));
     if (!b.energy_.initial_recorded) {  // a restart keeps the value of the original start
       const EnergyTotals e = energies(b);
       b.energy_.initial = e.kinetic + e.strain + e.gravitational;

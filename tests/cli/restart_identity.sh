@@ -72,7 +72,11 @@ check_case fsi cases/default.yaml 0.05 0.025 --set output.interval=0.0125
 # ghost types, judges ghosts against the intact body's indicator and moves the structural
 # particles by the restored displacement (before 2026-12-22 it put them back at their
 # reference positions for the first fluid step).
-check_case fsi_fracture cases/default.yaml 0.24 0.2 --set output.interval=0.02
+# With Kelvin-Voigt bond dashpots: forces that depend on velocity saw the half-step velocities,
+# so a restart keeps the checkpoint's acceleration instead of recomputing it (before 2026-12-22
+# session 12 the restarted run parted from the continuous one at its first step).
+check_case fsi_fracture cases/default.yaml 0.24 0.2 --set output.interval=0.02 \
+  --set structures.0.kelvin_voigt_time=1e-5
 # The two-level preconditioner keeping its coarse factor between builds (every 3rd step: the
 # restart falls between two builds): the factor travels in the checkpoint.
 check_case fsi_coarse_kept cases/default.yaml 0.05 0.025 --set output.interval=0.0125 \
