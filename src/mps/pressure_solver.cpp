@@ -72,18 +72,22 @@ class OwnCg : public PressureSolver {
         ggrid_ = a.group_grid;
       }
       const std::size_t ncf = fenv_.size();
-      map_.resize(nc);
-      for (std::size_t c = 0, f = 0; c < nc; ++c) {
-        while (f < ncf && gkey_[f] < a.group_key[c]) ++f;
-        map_[c] = std::uint32_t(f < ncf && gkey_[f] == a.group_key[c] ? f : ncf);
+      fgrp_ = a.group.data();  // built from this matrix: its own aggregates
+      if (reuse_) {
+        map_.resize(nc);
+        for (std::size_t c = 0, f = 0; c < nc; ++c) {
+          while (f < ncf && gkey_[f] < a.group_key[c]) ++f;
+          map_[c] = std::uint32_t(f < ncf && gkey_[f] == a.group_key[c] ? f : ncf);
+        }
+        kept_grp_.resize(n);
+        for (std::size_t i = 0; i < n; ++i) kept_grp_[i] = map_[a.group[i]];
+        fgrp_ = kept_grp_.data();
       }
-      fgrp_.resize(n);
-      for (std::size_t i = 0; i < n; ++i) fgrp_[i] = map_[a.group[i]];
       gstart_.resize(ncf + 2), grows_.resize(n), eoff_.resize(ncf + 1), rc_.resize(ncf + 1);
       rc_[ncf] = 0.0;  // the aggregate "none": no correction
     }
     const std::size_t ncf = two ? fenv_.size() : 0;
-    const std::uint32_t* grp = fgrp_.data();
+    const std::uint32_t* grp = fgrp_;
     double* rc = rc_.data();
     const std::int64_t nb = std::int64_t((n + kBlock - 1) / kBlock);
     r_.resize(n), z_.resize(n), p_.resize(n), q_.resize(n), inv_.resize(n);
@@ -379,7 +383,10 @@ class OwnCg : public PressureSolver {
   std::vector<std::uint64_t> gkey_;
   std::array<double, 7> ggrid_{};
   std::vector<std::size_t> cursor_;
-  std::vector<std::uint32_t> map_, fgrp_;  // aggregate of the matrix -> of the factor; per unknown
+  // The factor's aggregate of each unknown (the matrix's own where built, else through map_:
+  // aggregate of the matrix -> of the factor).
+  std::vector<std::uint32_t> map_, kept_grp_;
+  const std::uint32_t* fgrp_ = nullptr;
 
  public:
   void allow_reuse(bool may) override { may_reuse_ = may; }
@@ -410,7 +417,7 @@ void OwnCg::coarse_setup(const PpeMatrix& a, const std::uint32_t* ub, const std:
   // The unknowns of each aggregate of the factor (the last bucket: those of none); built, the
   // factor's aggregates are the matrix's own (fgrp_ = group).
   const std::size_t n = a.n, nc = fenv_.size();
-  const std::uint32_t* grp = fgrp_.data();
+  const std::uint32_t* grp = fgrp_;
 #pragma omp single
   {
     std::fill(gstart_.begin(), gstart_.end(), 0u);
@@ -426,7 +433,6 @@ void OwnCg::coarse_setup(const PpeMatrix& a, const std::uint32_t* ub, const std:
     }
   }
   if (reuse_) return;  // the factor of an earlier solve (the same on every thread: a shared flag)
-  grp = a.group.data();
   // Lower part of Ac from the upper triangle of A: a pair in aggregates (c, g) goes to row
   // max(c, g), column min(c, g); a pair inside one aggregate counts twice on its diagonal.
   // Consecutive entries mostly share an aggregate (cell-ordered unknowns): summed in a register,
