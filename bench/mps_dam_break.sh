@@ -9,19 +9,21 @@ BUILD=${1:-$ROOT/build}
 shift $(( $# > 0 ? 1 : 0 ))
 THREADS=${THREADS:-2}
 OUT=${OUT:-$(mktemp -d /tmp/mps_bench.XXXXXX)}
-export OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-passive}
+# Passive waiting unless set (the figures of docs/performance.md); OMP_WAIT_POLICY=runtime leaves it
+# unset, the OpenMP runtime's default (spin a while, then sleep), which a plain `mpspd run` gets.
+if [ "${OMP_WAIT_POLICY:-}" = runtime ]; then unset OMP_WAIT_POLICY; else export OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-passive}; fi
 "$BUILD/mpspd" run "$ROOT/cases/dam_break_obstacle.yaml" -o "$OUT" -j "$THREADS" --quiet \
   --set fluid.spacing=0.04 --set time.dt=5.0e-4 --set time.end=0.8 \
   --set output.interval=10 --set output.probe_interval=0.01 "$@"
 /usr/bin/python3 - "$OUT/summary.json" <<'PY'
-import json, sys
+import json, os, sys
 s = json.load(open(sys.argv[1]))
 wall, steps = s["wall_time_s"], s["steps"]
 nf = s["bodies"]["fluid"]["particles"]
 nw = s["bodies"]["walls"]["particles"]
 ph = {k: v for k, v in s["phases_s"].items() if k.startswith("mps.")}
 c = s["counters"]
-print(f"wall time        {wall:.1f} s   ({s['threads']} threads)")
+print(f"wall time        {wall:.1f} s   ({s['threads']} threads, OMP_WAIT_POLICY {os.environ.get('OMP_WAIT_POLICY', 'unset')})")
 print(f"steps            {steps}")
 print(f"particles        {nf} fluid + {nw} wall")
 print(f"particle-steps/s {nf * steps / wall:.3g} (fluid)")

@@ -33,7 +33,10 @@
 # 0.39 s (the surge packing). With the collision distances below (baffle_fracture_dp4_pd5_sm_kv_c08w05,
 # 2026-12-22): damage from 0.185 s, detached at 0.26 s, on the floor from 0.30 s (P2 -71.7 mm),
 # no fluid inside; the fragment, carried along the floor to x = 0.51 m, shatters at 0.40 s and
-# the run stops at 0.412 s. docs/validation.md, "Coupling".
+# the run stops at 0.412 s: its MPS particles, sliding over the tank's, got a PPE source from their
+# relative velocity. With a wall particle's divergence over its fluid pairs (the solver's default
+# since then; baffle_fracture_dp4_fd, 32 min on 2 cores): damage from 0.175 s, detached at 0.26 s,
+# on the floor at 0.29 s, whole there to 0.5 s, no fluid inside, completed. docs/validation.md, "Coupling".
 name: elastic_baffle_fracture
 description: Dam break breaking an elastic baffle (MPS-PD, Table 9, s0 = 0.127)
 domain: {min: [-0.05, -0.05, -0.05], max: [0.64, 0.11, 0.5]}

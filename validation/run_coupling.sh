@@ -10,8 +10,8 @@
 # gate_kfbi1_kv gate_kfbi1_r15_kv gate_kfbi1_r3_kv gate_ptop_dt2_kv gate_dry25_swing_kv (with the case's Kelvin-Voigt damping), gate_dry25
 # gate_dry25_plain gate_dry25_swing gate_dry15 gate_dry15_plain gate_dry125 (the gate's PD
 # cantilever alone, dx 2.5, 1.667, 1.25 mm),
-# baffle_fracture, baffle_fracture_sm (step-mean velocity), baffle_fracture_dp4 (fluid dp 4 mm; _pd5: PD step 5e-6 s; _sm: step-mean velocity; _pd5_sm: both; _pd5_sm_v3: and contact stiffness for 3 m/s; _pd5_sm_kv: the case's Kelvin-Voigt damping, which the others turn off), elastic_baffle,
-# elastic_baffle_dp5 elastic_baffle_dp4 (fluid dp 5 and 4 mm; dp5_plain: plain LPS; _kv: Kelvin-Voigt), elastic_baffle_interp (the PD velocity on the structural particles), elastic_baffle_plain
+# baffle_fracture, baffle_fracture_sm (step-mean velocity), baffle_fracture_dp4 (fluid dp 4 mm; _pd5: PD step 5e-6 s; _sm: step-mean velocity; _pd5_sm: both; _pd5_sm_v3: and contact stiffness for 3 m/s; _pd5_sm_kv: the case's Kelvin-Voigt damping, which the others turn off; _fd: the case as committed, to 0.5 s), elastic_baffle,
+# elastic_baffle_dp5 elastic_baffle_dp4 (fluid dp 5 and 4 mm; dp5_plain: plain LPS; _kv: Kelvin-Voigt; _fd: wall divergence over fluid pairs), elastic_baffle_interp (the PD velocity on the structural particles), elastic_baffle_plain
 # elastic_baffle_plain_interp (plain LPS), elastic_baffle_g0025 elastic_baffle_plain_g0025 (gamma 0.0025),
 # baffle_dry4 baffle_dry4_plain baffle_dry2 baffle_dry2_plain (the
 # baffle's PD cantilever alone), hanging_plate, pc020_on ... pc060_on,
@@ -67,6 +67,9 @@ UNDAMPED="--set structures.0.kelvin_voigt_time=0"
 # The baffle-fracture case's collision distance is 0.8 dp since 2026-12-22 (docs/mps.md, "Collision
 # distance and thin sheets"): the runs before it keep the solver's 0.5 dp to stay what they were.
 NARROW_COLLISION="--set fluid.collision.distance=0.5"
+# A wall particle's div u* over its fluid pairs only since 2026-12-22 (ppe.wall_divergence: fluid,
+# docs/mps.md "Walls"); the runs recorded before it that were compared with it keep every pair.
+ALL_PAIRS_WALL_DIVERGENCE="--set fluid.ppe.wall_divergence=all"
 
 for c in $CASES; do
   case $c in
@@ -185,8 +188,14 @@ for c in $CASES; do
     # 0.39 s of the run above is the surge packing at 0.5 dp)
     baffle_fracture_dp4_pd5_sm_kv_c08) bf4_case baffle_fracture_dp4_pd5_sm_kv_c08 5e-6 0.01 --set coupling.velocity=step_mean \
             --set fluid.collision.wall_distance=0.8 ;;
-    # the case as committed: 0.8 dp for fluid-fluid pairs, 0.5 dp for fluid-wall pairs (the baffle)
-    baffle_fracture_dp4_pd5_sm_kv_c08w05) bf4_case baffle_fracture_dp4_pd5_sm_kv_c08w05 5e-6 0.01 --set coupling.velocity=step_mean ;;
+    # 0.8 dp for fluid-fluid pairs, 0.5 dp for fluid-wall pairs (the baffle), every pair in a wall
+    # particle's divergence (the solver before 2026-12-22 12:00 UTC)
+    baffle_fracture_dp4_pd5_sm_kv_c08w05) bf4_case baffle_fracture_dp4_pd5_sm_kv_c08w05 5e-6 0.01 --set coupling.velocity=step_mean \
+            $ALL_PAIRS_WALL_DIVERGENCE ;;
+    # the case as committed: a wall particle's divergence over its fluid pairs (ppe.wall_divergence:
+    # fluid, docs/mps.md "Walls"), to 0.5 s (the run above shattered and stopped at 0.41 s)
+    baffle_fracture_dp4_fd) BAFFLE_END=${BAFFLE_END:-0.5} bf4_case baffle_fracture_dp4_fd 5e-6 0.01 \
+            --set coupling.velocity=step_mean ;;
     # elastic baffle (s0 = 1) at the default case's resolution (dp 7.5 mm, dx 4 mm, 3 PD
     # particles through the thickness, lattice centred in it), Table 9's fluid step 2.5e-4 s
     # (at 5e-4 s the fluid blew up after 0.36 s: docs/validation.md), to 0.45 s: the
@@ -199,6 +208,9 @@ for c in $CASES; do
     elastic_baffle_dp5_plain) eb_case elastic_baffle_dp5_plain 5e-3 --set structures.0.surface_correction=false ;;
     # and with rubber's Kelvin-Voigt damping (as the elastic gate; retardation time KV, default 1e-5 s)
     elastic_baffle_dp5_plain_kv) eb_case elastic_baffle_dp5_plain_kv 5e-3 --set structures.0.surface_correction=false \
+            --set structures.0.kelvin_voigt_time="${KV:-1e-5}" $ALL_PAIRS_WALL_DIVERGENCE ;;
+    # the same with a wall particle's divergence over its fluid pairs (the solver since 2026-12-22)
+    elastic_baffle_dp5_plain_kv_fd) eb_case elastic_baffle_dp5_plain_kv_fd 5e-3 --set structures.0.surface_correction=false \
             --set structures.0.kelvin_voigt_time="${KV:-1e-5}" ;;
     elastic_baffle_dp4) eb_case elastic_baffle_dp4 4e-3 ;;
     # the same with the PD velocity of the last sub-step on the structural particles (eq 25, the

@@ -50,6 +50,7 @@ MpsParams read_mps_params(const ConfigNode& f, const GlobalSettings& g) {
     p.compressibility = ppe->get<double>("compressibility", 0.45e-9);
     if (p.compressibility < 0) ppe->fail_key("compressibility", "must not be negative");
     p.wall_wall_coupling = ppe->get<bool>("wall_wall", true);
+    p.wall_divergence_all = ppe->choice("wall_divergence", {"fluid", "all"}, "fluid") == "all";
     p.stop_on_nonconvergence = ppe->choice("on_failure", {"warn", "stop"}, "warn") == "stop";
   }
   if (auto s = f.find("surface")) {

@@ -458,7 +458,7 @@ void MpsSolver::short_range_pass(double dt) {
   const double fscale = kDim / kp_.n0;
   const double coef = 2.0 * kDim / (kl_.n0 * kl_.lambda);
   const double shift = prm_.density * prm_.compressibility / (dt * dt);
-  const bool wall_wall = prm_.wall_wall_coupling;
+  const bool wall_wall = prm_.wall_wall_coupling, div_all = prm_.wall_divergence_all;
   const std::size_t cap = sr_.index.size();
   narrow_tmp_.resize(cap);
   a_.col.resize(cap);
@@ -525,13 +525,19 @@ void MpsSolver::short_range_pass(double dt) {
       // The short support: gathered into contiguous arrays, then summed in SIMD (a square root
       // and three divisions a pair; scalar, they bounded this part).
       double *SR = sbuf.data(), *SX = SR + tn, *SY = SX + tn, *SZ = SY + tn, *SU = SZ + tn;
+      // A wall row's div u* over its fluid pairs only (ppe.wall_divergence: fluid): the velocity
+      // of a wall particle relative to other walls is no compression of water (a structure
+      // sliding over the tank floor gave its wall rows sources of 1e4-1e5 Pa, docs/mps.md,
+      // "Walls"); within one rigid body those terms are zero anyway. Fluid rows: every pair.
+      const std::uint32_t div_below = (std::size_t(k) < nf || div_all) ? ~0u : std::uint32_t(nf);
       std::uint32_t ts = 0;
       for (std::uint32_t q = 0; q < tn; ++q) {
         const std::uint32_t j = N[q];
         const double dx = X[j] - xi, dy = Y[j] - yi, dz = Z[j] - zi;
         const double r2 = dx * dx + dy * dy + dz * dz;
         SR[ts] = r2, SX[ts] = dx, SY[ts] = dy, SZ[ts] = dz;
-        SU[ts] = (U[j] - ui) * dx + (V[j] - vi) * dy + (W[j] - wi) * dz;
+        const double su = (U[j] - ui) * dx + (V[j] - vi) * dy + (W[j] - wi) * dz;
+        SU[ts] = j < div_below ? su : 0.0;
         ts += std::uint32_t(r2 != 0.0);  // coincident points carry no direction
       }
       double sn = 0, fx = 0, fy = 0, fz = 0, sd = 0;

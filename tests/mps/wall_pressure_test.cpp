@@ -6,6 +6,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
+#include <vector>
 
 #include "io/config.hpp"
 #include "mps/mps_module.hpp"
@@ -116,4 +118,65 @@ fluid:
       sum += p[i], ++n;
   ASSERT_GT(n, 0);
   EXPECT_NEAR(sum / n, 1000 * 9.81 * (0.03 + 0.005), 0.25 * 1000 * 9.81 * (0.03 + 0.005));
+}
+
+namespace {
+// Still water 0.1 m deep in a closed tank shell (dp 0.02), and under the tank's floor a second
+// solid (a wall box) touching the floor's outer dummy layer, 4 dp below the lowest water: its
+// top layer is wet (fluid within 4.1 dp) and in the PPE, coupled to the floor's particles.
+// The box slides along x at `speed` (its velocity field only: the positions stay for the one
+// step). Returns the pressure of every wall particle after one step.
+std::vector<double> wall_pressure_with_sliding_solid(double speed, const char* divergence) {
+  const std::string text = std::string(R"(
+fluid:
+  spacing: 0.02
+  viscosity: 0
+  regions: [{box: {min: [0, 0, 0], max: [0.4, 0.4, 0.1]}}]
+  walls:
+    - {tank: {min: [0, 0, 0], max: [0.4, 0.4, 0.3], open_top: false}, layers: 3}
+    - {box: {min: [0.1, 0.1, -0.12], max: [0.3, 0.3, -0.06]}, layers: 3}
+  ppe: {tolerance: 1.0e-10, preconditioner: jacobi, wall_divergence: )") +
+                           divergence + "}\n";
+  auto file = CaseFile::from_string(text);
+  GlobalSettings g;
+  g.domain = {{-0.2, -0.2, -0.2}, {0.6, 0.6, 0.5}};
+  auto s = build_mps_solver(file->root().child("fluid"), g);
+  ParticleSet& w = s->walls();
+  double* u = w.real(w.find_real("velocity"), 0);
+  std::size_t moving = 0;
+  // The solid a quarter spacing along x off the tank's lattice, as a structure's particles
+  // lie anywhere: the tank's particles are then not symmetric about its particles.
+  for (std::size_t i = 0; i < w.size(); ++i)
+    if (w.z()[i] < -0.06 && w.x()[i] > 0.1 && w.x()[i] < 0.3 && w.y()[i] > 0.1 && w.y()[i] < 0.3)
+      u[i] = speed, w.x()[i] += 0.005, ++moving;
+  EXPECT_EQ(moving, 10u * 10u * 3u);
+  s->initialize();
+  PhaseTimers t;
+  s->step(1e-3, t);
+  const double* p = w.real(w.find_real("pressure"));
+  return {p, p + w.size()};
+}
+}  // namespace
+
+// Two solids sliding over each other compress no water: a wall particle's div u* counts its
+// fluid pairs only (ppe.wall_divergence: fluid, the default; docs/mps.md, "Walls"). A PD
+// baffle carried along the tank floor at 3-5 m/s had 4e4-9e4 Pa on its MPS particles from the
+// wall-wall terms (dp 4 mm), and shattered. The sliding solid's fluid pairs cancel by the
+// symmetry of the water above it, so no wall particle's pressure may change with its speed.
+TEST(MpsWallPressure, ASolidSlidingAlongAnotherLoadsNoWater) {
+  const std::vector<double> still = wall_pressure_with_sliding_solid(0.0, "fluid");
+  const std::vector<double> sliding = wall_pressure_with_sliding_solid(1.0, "fluid");
+  ASSERT_EQ(still.size(), sliding.size());
+  const double rgh = 1000 * 9.81 * 0.1;
+  double worst = 0;
+  for (std::size_t i = 0; i < still.size(); ++i) worst = std::max(worst, std::abs(sliding[i] - still[i]));
+  EXPECT_LT(worst, 1e-6 * rgh);
+  // With the wall pairs in the divergence (the paper's operator over every neighbour) the same
+  // motion loads the floor: the test sees the effect it guards against.
+  const std::vector<double> still_all = wall_pressure_with_sliding_solid(0.0, "all");
+  const std::vector<double> sliding_all = wall_pressure_with_sliding_solid(1.0, "all");
+  double worst_all = 0;
+  for (std::size_t i = 0; i < still_all.size(); ++i)
+    worst_all = std::max(worst_all, std::abs(sliding_all[i] - still_all[i]));
+  EXPECT_GT(worst_all, 0.1 * rgh);
 }

@@ -945,11 +945,15 @@ def main():
     baffle(out, root, rows, figdir, "baffle_fracture_dp4_pd5_sm_kv_c08w05",
            "baffle with fracture, dp 4 mm, PD step 5e-6 s, step-mean velocity, Kelvin-Voigt, collision 0.8 / wall 0.5 dp",
            s0=0.127)
+    baffle(out, root, rows, figdir, "baffle_fracture_dp4_fd",
+           "baffle with fracture, dp 4 mm, the case as committed (wall divergence over fluid pairs)", s0=0.127)
     baffle(out, root, rows, figdir, "default", "default case (coarse baffle)")
     elastic_baffle(out, root, rows, figdir)
     elastic_baffle(out, root, rows, figdir, "elastic_baffle_dp5", "elastic baffle, dp 5 mm")
     elastic_baffle(out, root, rows, figdir, "elastic_baffle_dp5_plain", "elastic baffle, dp 5 mm, plain LPS")
     elastic_baffle(out, root, rows, figdir, "elastic_baffle_dp5_plain_kv", "elastic baffle, dp 5 mm, plain LPS, Kelvin-Voigt")
+    elastic_baffle(out, root, rows, figdir, "elastic_baffle_dp5_plain_kv_fd",
+                   "elastic baffle, dp 5 mm, plain LPS, Kelvin-Voigt, wall divergence over fluid pairs")
     elastic_baffle(out, root, rows, figdir, "elastic_baffle_dp4", "elastic baffle, dp 4 mm")
     elastic_baffle(out, root, rows, figdir, "elastic_baffle_interp", "elastic baffle, PD velocity (eq 25)")
     elastic_baffle(out, root, rows, figdir, "elastic_baffle_plain", "elastic baffle, plain LPS")
