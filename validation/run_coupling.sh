@@ -7,7 +7,7 @@
 # plate alone), hp20_ptop hp20_kfbi hp20_kfbi15 hp_dry20 hp_dry20_15 (dp 0.02 m), gate,
 # gate_ptop gate_kfbi1 gate_kfbi1_r15 gate_kfbi1_r3 gate_kfbi15 (the gate study: PtoP, KFBI dp/dx
 # 1 and 1.5, r_ei; PD undamped), gate_ptop_dt2 gate_kfbi1_dt2 (half the fluid step), gate_ptop_kv
-# gate_kfbi1_kv gate_kfbi1_r15_kv gate_kfbi1_r3_kv gate_ptop_dt2_kv gate_dry25_swing_kv (with the case's Kelvin-Voigt damping), gate_dry25
+# gate_kfbi1_kv gate_kfbi1_r15_kv gate_kfbi1_r3_kv gate_ptop_dt2_kv gate_dry25_swing_kv (with the case's Kelvin-Voigt damping; gate_ptop_kv_fd: wall divergence over fluid pairs), gate_dry25
 # gate_dry25_plain gate_dry25_swing gate_dry15 gate_dry15_plain gate_dry125 (the gate's PD
 # cantilever alone, dx 2.5, 1.667, 1.25 mm),
 # baffle_fracture, baffle_fracture_sm (step-mean velocity), baffle_fracture_dp4 (fluid dp 4 mm; _pd5: PD step 5e-6 s; _sm: step-mean velocity; _pd5_sm: both; _pd5_sm_v3: and contact stiffness for 3 m/s; _pd5_sm_kv: the case's Kelvin-Voigt damping, which the others turn off; _fd: the case as committed, to 0.5 s), elastic_baffle,
@@ -117,6 +117,9 @@ for c in $CASES; do
     # rubber's internal damping: Kelvin-Voigt bond dashpots, retardation time KV (default 1e-5 s:
     # damping ratio tau w / 2, 0.03 at 1 kHz, 1e-4 at the gate's swing; docs/validation.md)
     gate_ptop_kv) gate_case gate_ptop_kv 2.5e-3 --set coupling.method=ptop --set structures.0.surface_correction=false \
+                    --set structures.0.kelvin_voigt_time="${KV:-1e-5}" $ALL_PAIRS_WALL_DIVERGENCE ;;
+    # the same with a wall particle's divergence over its fluid pairs (the solver since 2026-12-22)
+    gate_ptop_kv_fd) gate_case gate_ptop_kv_fd 2.5e-3 --set coupling.method=ptop --set structures.0.surface_correction=false \
                     --set structures.0.kelvin_voigt_time="${KV:-1e-5}" ;;
     gate_kfbi1_kv) gate_case gate_kfbi1_kv 2.5e-3 --set structures.0.surface_correction=false \
                      --set structures.0.kelvin_voigt_time="${KV:-1e-5}" ;;

@@ -202,11 +202,13 @@ GATE_RUNS = [("gate_ptop", "PtoP, dp/dx = 1", 0), ("gate_kfbi1", "KFBI, dp/dx = 
              ("gate_kfbi1_kv", "KFBI, dp/dx = 1, r_ei = 2 dp, Kelvin-Voigt 1e-5 s", 0),
              ("gate_kfbi1_r15_kv", "KFBI, dp/dx = 1, r_ei = 1.5 dp, Kelvin-Voigt 1e-5 s", 1),
              ("gate_kfbi1_r3_kv", "KFBI, dp/dx = 1, r_ei = 3 dp, Kelvin-Voigt 1e-5 s", 1),
-             ("gate_ptop_dt2_kv", "PtoP, dp/dx = 1, fluid step 1.25e-4 s, Kelvin-Voigt 1e-5 s", 1)]
+             ("gate_ptop_dt2_kv", "PtoP, dp/dx = 1, fluid step 1.25e-4 s, Kelvin-Voigt 1e-5 s", 1),
+             ("gate_ptop_kv_fd", "PtoP, dp/dx = 1, Kelvin-Voigt 1e-5 s, wall divergence over fluid pairs", 0)]
 GATE_COLOURS = dict(gate_ptop="tab:red", gate_ptop_sc="tab:red", gate_ptop_dt2="tab:brown", gate_kfbi1="tab:blue",
                     gate_kfbi1_dt2="tab:olive", gate_kfbi15="tab:cyan", gate="tab:purple", gate_kfbi1_r15="tab:green",
                     gate_kfbi1_r3="tab:orange", gate_ptop_kv="black", gate_kfbi1_kv="tab:gray",
-                    gate_ptop_dt2_kv="tab:pink", gate_kfbi1_r15_kv="tab:green", gate_kfbi1_r3_kv="tab:orange")
+                    gate_ptop_dt2_kv="tab:pink", gate_kfbi1_r15_kv="tab:green", gate_kfbi1_r3_kv="tab:orange",
+                    gate_ptop_kv_fd="tab:olive")
 GATE_COMMON = 0.12  # s: the RMS window that all gate runs of the study cover
 GATE_V = 2 * math.sqrt(2 * 9.81 * 0.14)  # twice the free-fall speed from the 0.14 m column: 3.3 m/s
 
