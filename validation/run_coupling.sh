@@ -11,7 +11,7 @@
 # gate_dry25_plain gate_dry25_swing gate_dry15 gate_dry15_plain gate_dry125 (the gate's PD
 # cantilever alone, dx 2.5, 1.667, 1.25 mm),
 # baffle_fracture, baffle_fracture_sm (step-mean velocity), baffle_fracture_dp4 (fluid dp 4 mm; _pd5: PD step 5e-6 s; _sm: step-mean velocity; _pd5_sm: both; _pd5_sm_v3: and contact stiffness for 3 m/s; _pd5_sm_kv: the case's Kelvin-Voigt damping, which the others turn off; _fd: the case as committed, to 0.5 s), elastic_baffle,
-# elastic_baffle_dp5 elastic_baffle_dp4 (fluid dp 5 and 4 mm; dp5_plain: plain LPS; _kv: Kelvin-Voigt; _fd: wall divergence over fluid pairs), elastic_baffle_interp (the PD velocity on the structural particles), elastic_baffle_plain
+# elastic_baffle_dp5 elastic_baffle_dp4 (fluid dp 5 and 4 mm; dp5_plain: plain LPS; _kv: Kelvin-Voigt; _fd: wall divergence over fluid pairs; elastic_baffle_fd: elastic_baffle so), elastic_baffle_interp (the PD velocity on the structural particles), elastic_baffle_plain
 # elastic_baffle_plain_interp (plain LPS), elastic_baffle_g0025 elastic_baffle_plain_g0025 (gamma 0.0025),
 # baffle_dry4 baffle_dry4_plain baffle_dry2 baffle_dry2_plain (the
 # baffle's PD cantilever alone), hanging_plate, pc020_on ... pc060_on,
@@ -204,6 +204,8 @@ for c in $CASES; do
     # (at 5e-4 s the fluid blew up after 0.36 s: docs/validation.md), to 0.45 s: the
     # reference curves' rise, peak (0.22-0.26 s) and first fall
     elastic_baffle) eb_case elastic_baffle 7.5e-3 ;;
+    # the same with the solver since 2026-12-22 (a wall particle's divergence over its fluid pairs)
+    elastic_baffle_fd) eb_case elastic_baffle_fd 7.5e-3 ;;
     # the case at dp 5 mm (2.4 fluid spacings through the baffle, 20 184 fluid particles) and 4 mm
     # (3 spacings, 40 515 fluid particles), dx 4 mm:
     # the fluid's resolution at the same structure

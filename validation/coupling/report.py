@@ -951,6 +951,7 @@ def main():
            "baffle with fracture, dp 4 mm, the case as committed (wall divergence over fluid pairs)", s0=0.127)
     baffle(out, root, rows, figdir, "default", "default case (coarse baffle)")
     elastic_baffle(out, root, rows, figdir)
+    elastic_baffle(out, root, rows, figdir, "elastic_baffle_fd", "elastic baffle, wall divergence over fluid pairs")
     elastic_baffle(out, root, rows, figdir, "elastic_baffle_dp5", "elastic baffle, dp 5 mm")
     elastic_baffle(out, root, rows, figdir, "elastic_baffle_dp5_plain", "elastic baffle, dp 5 mm, plain LPS")
     elastic_baffle(out, root, rows, figdir, "elastic_baffle_dp5_plain_kv", "elastic baffle, dp 5 mm, plain LPS, Kelvin-Voigt")
