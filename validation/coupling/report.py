@@ -324,13 +324,19 @@ def gate(out, root, rows, figdir):
                 case="elastic gate", what="tip x / tip y vs PtoP (m), %s" % label,
                 value="RMS %.4f / %.4f" % tuple(err), ref="PtoP run", err="over 0-%.2f s" % t1, tol="-", ok="-",
                 note="RMS difference to gate_ptop at its probe times"))
-    # the undamped study's figure, and the runs with the Kelvin-Voigt damping in a figure of their own
-    for kv, fname in ((False, "coupling_elastic_gate.png"), (True, "coupling_elastic_gate_kv.png")):
-        runs = [(n, l, p) for n, l, p in present if n.endswith("_kv") == kv]
-        if runs:
-            gate_figure(runs, curves, refs, figdir, fname,
-                        "Elastic gate (Antoci et al. 2007): MPS dp = 2.5 mm, 0.02 m slice" +
-                        (", PD gate with Kelvin-Voigt damping" if kv else ""))
+    # the undamped study's figure, and the runs with the Kelvin-Voigt damping in a figure of their own;
+    # a study's figure only where its PtoP run is present (an OUT with a few of the runs would redraw
+    # it with those alone), the runs of an OUT without it each in a figure of its own
+    title = "Elastic gate (Antoci et al. 2007): MPS dp = 2.5 mm, 0.02 m slice"
+    for kv, fname, base in ((False, "coupling_elastic_gate.png", "gate_ptop"),
+                            (True, "coupling_elastic_gate_kv.png", "gate_ptop_kv")):
+        runs = [(n, l, p) for n, l, p in present if (n.endswith("_kv") or "_kv_" in n) == kv]
+        if any(n == base for n, _, _ in runs):
+            gate_figure(runs, curves, refs, figdir, fname, title + (", PD gate with Kelvin-Voigt damping" if kv else ""))
+            continue
+        for run in runs:
+            gate_figure([(run[0], run[1], 0)], curves, refs, figdir,
+                        "coupling_elastic_gate_%s.png" % run[0][len("gate_"):], title)
 
 
 def gate_figure(present, curves, refs, figdir, fname, title):
