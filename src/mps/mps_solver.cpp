@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <bit>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -11,6 +12,7 @@
 #include "core/error.hpp"
 #include "core/log.hpp"
 #include "mps/operators.hpp"
+#include "mps/simd8.hpp"
 
 namespace mpspd::mps {
 
@@ -468,7 +470,11 @@ void MpsSolver::short_range_pass(double dt) {
   narrow_.start.resize(nr + 1);
   narrow_.start[0] = 0;
   const double *X = c_.x.data(), *Y = c_.y.data(), *Z = c_.z.data();
-  const double *U = c_.u.data(), *V = c_.v.data(), *W = c_.w.data();
+  // The records at r*, u* (simd8.hpp): the walls' are the predictor's of this step where it
+  // packed them (nothing moves a wall within a step), the fluid's are packed again.
+  pack_points(c_, c_.u.data(), c_.v.data(), c_.w.data(), packed_, walls_packed_ ? nf : kAllRows);
+  walls_packed_ = false;
+  const PackedPoint* P = packed_.data();
   const std::uint8_t* kind = c_.kind.data();
   const std::uint32_t* idx = sr_.index.data();
   std::uint32_t* ncol = narrow_tmp_.data();
@@ -496,7 +502,7 @@ void MpsSolver::short_range_pass(double dt) {
       std::uint32_t* J = acol + b;  // the PPE candidates, in place (compacted below if needed)
       float* A = aval + b;
       std::uint32_t* N = ncol + b;  // the short list, in place
-      const double xi = X[i], yi = Y[i], zi = Z[i], ui = U[i], vi = V[i], wi = W[i];
+      const double xi = X[i], yi = Y[i], zi = Z[i];
       // Dummies take no part in the PPE; wall-wall pairs may be left out (docs/mps.md, "Walls"):
       // bit k of `accept` says whether a neighbour of kind k is a PPE pair of this row (a shift
       // instead of three compares: the loop below is bound by its instruction count).
@@ -509,18 +515,43 @@ void MpsSolver::short_range_pass(double dt) {
       const double l2 = rl2, p2 = rp2;
       auto filter = [&](std::uint32_t q) {
         const std::uint32_t j = idx[q];
-        const double dx = X[j] - xi, dy = Y[j] - yi, dz = Z[j] - zi;
-        const double r2 = dx * dx + dy * dy + dz * dz;
+        const double r2 = squared_length(X[j] - xi, Y[j] - yi, Z[j] - zi);
         J[t] = j, R2[t] = r2;
         N[tn] = j;
         t += std::uint32_t(r2 < l2) & (accept >> kind[j]), tn += std::uint32_t(r2 < p2);
       };
+#ifdef MPSPD_SIMD8
+      // Eight entries at once: the same pairs kept in the same order with the same bits (the
+      // packed kind in the records' fourth lane: accepted where below 2, or 1 for a wall row
+      // without wall-wall pairs). The compressed stores write 8 lanes at the fill points,
+      // within the row's part of each array while q + 8 <= e.
+      const __m512d xv = _mm512_set1_pd(xi), yv = _mm512_set1_pd(yi), zv = _mm512_set1_pd(zi);
+      const __m512d l2v = _mm512_set1_pd(l2), p2v = _mm512_set1_pd(p2);
+      const __m512d kind_below = _mm512_set1_pd((accept >> kWall) & 1u ? 2.0 : 1.0);
+      auto filter8 = [&](std::uint32_t q) {
+        const Lanes8 pj = load8(P, idx + q, 0);
+        const __m512d r2 = squared_length(_mm512_sub_pd(pj.a, xv), _mm512_sub_pd(pj.b, yv), _mm512_sub_pd(pj.c, zv));
+        const __mmask8 ml = _mm512_cmp_pd_mask(r2, l2v, _CMP_LT_OQ) & _mm512_cmp_pd_mask(pj.d, kind_below, _CMP_LT_OQ);
+        const __mmask8 mp = _mm512_cmp_pd_mask(r2, p2v, _CMP_LT_OQ);
+        const __m256i jj = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(idx + q));
+        _mm256_storeu_si256(reinterpret_cast<__m256i*>(J + t), _mm256_maskz_compress_epi32(ml, jj));
+        _mm256_storeu_si256(reinterpret_cast<__m256i*>(N + tn), _mm256_maskz_compress_epi32(mp, jj));
+        append(R2 + t, ml, r2);
+        t += std::uint32_t(std::popcount(unsigned(ml))), tn += std::uint32_t(std::popcount(unsigned(mp)));
+      };
+#endif
+      auto run = [&](std::uint32_t q, std::uint32_t end) {
+#ifdef MPSPD_SIMD8
+        for (; q + 8 <= end; q += 8) filter8(q);
+#endif
+        for (; q < end; ++q) filter(q);
+      };
       // Rows are sorted: the view's entries below the row's point come first (sr_split_), and
       // the PPE candidates kept from them are the row's lower part.
       const std::uint32_t split = sr_split_[k];
-      for (std::uint32_t q = b; q < split; ++q) filter(q);
+      run(b, split);
       const std::uint32_t nl = t;
-      for (std::uint32_t q = split; q < e; ++q) filter(q);
+      run(split, e);
       const bool wet = t > 0 && J[0] < nf;  // rows are sorted: fluid neighbours first
       // The short support: gathered into contiguous arrays, then summed in SIMD (a square root
       // and three divisions a pair; scalar, they bounded this part).
@@ -531,12 +562,14 @@ void MpsSolver::short_range_pass(double dt) {
       // "Walls"); within one rigid body those terms are zero anyway. Fluid rows: every pair.
       const std::uint32_t div_below = (std::size_t(k) < nf || div_all) ? ~0u : std::uint32_t(nf);
       std::uint32_t ts = 0;
+      const Double4 pi = load4(P[i].pos), vi = load4(P[i].vel);
       for (std::uint32_t q = 0; q < tn; ++q) {
         const std::uint32_t j = N[q];
-        const double dx = X[j] - xi, dy = Y[j] - yi, dz = Z[j] - zi;
-        const double r2 = dx * dx + dy * dy + dz * dz;
+        const Double4 d = load4(P[j].pos) - pi, dv = load4(P[j].vel) - vi;
+        const double dx = d[0], dy = d[1], dz = d[2];
+        const double r2 = squared_length(dx, dy, dz);
         SR[ts] = r2, SX[ts] = dx, SY[ts] = dy, SZ[ts] = dz;
-        const double su = (U[j] - ui) * dx + (V[j] - vi) * dy + (W[j] - wi) * dz;
+        const double su = dv[0] * dx + dv[1] * dy + dv[2] * dz;
         SU[ts] = j < div_below ? su : 0.0;
         ts += std::uint32_t(r2 != 0.0);  // coincident points carry no direction
       }
@@ -701,10 +734,11 @@ void MpsSolver::step(double dt, PhaseTimers& timers) {
   us_.resize(nf), vs_.resize(nf), ws_.resize(nf), lx_.resize(nf), ly_.resize(nf), lz_.resize(nf);
   {
     auto s = timers.scope("mps.predictor");
-    if (nu > 0)
-      vector_laplacian(c_, rows_.data(), wide_, kl_, c_.u.data(), c_.v.data(), c_.w.data(), lx_.data(), ly_.data(),
-                       lz_.data(), nf);
-    else
+    if (nu > 0) {
+      pack_points(c_, c_.u.data(), c_.v.data(), c_.w.data(), packed_);
+      walls_packed_ = true;
+      vector_laplacian(c_, rows_.data(), wide_, kl_, packed_.data(), lx_.data(), ly_.data(), lz_.data(), nf);
+    } else
       std::fill(lx_.begin(), lx_.end(), 0.0), std::fill(ly_.begin(), ly_.end(), 0.0),
           std::fill(lz_.begin(), lz_.end(), 0.0);
 #pragma omp parallel for schedule(static)

@@ -16,6 +16,7 @@
 #include "core/timers.hpp"
 #include "mps/cloud.hpp"
 #include "mps/kernel.hpp"
+#include "mps/operators.hpp"
 #include "mps/ppe.hpp"
 #include "mps/pressure_solver.hpp"
 
@@ -160,6 +161,8 @@ class MpsSolver {
   // The short-range pass's view of wide_: the rows without dummies beyond r_pnd + skin.
   NeighborList sr_, wws_;  // wws_: the same view of ww_ (rows of ww_row_), kept with ww_
   std::vector<std::uint32_t> sr_tmp_;
+  std::vector<PackedPoint> packed_;  // positions, kinds, velocities (viscosity: r^n; short-range pass: r*)
+  bool walls_packed_ = false;         // packed_ holds this step's wall records (the predictor's)
   std::vector<double> lx_, ly_, lz_, pnd_, fmag_, div_, rhs_, sol_, gx_, gy_, gz_, us_, vs_, ws_;
   std::vector<std::int32_t> unknown_of_point_, src_;
   std::vector<std::uint8_t> dirichlet_, wet_;

@@ -4,6 +4,8 @@
 // Entries beyond the support give w = 0, so a list built with a larger radius is fine.
 // Each function writes out[k] for every row k (OpenMP over rows, no shared writes).
 #include <cstdint>
+#include <cstring>
+#include <vector>
 
 #include "mps/cloud.hpp"
 #include "mps/kernel.hpp"
@@ -38,7 +40,33 @@ void gradient(const Cloud& c, const std::uint32_t* rows, const NeighborList& lis
 void laplacian(const Cloud& c, const std::uint32_t* rows, const NeighborList& list, const LatticeConstants& k,
                const double* phi, double* out, std::size_t count = kAllRows);
 
+/// Four doubles in one SIMD register where the target has them (the GCC/Clang vector
+/// extension: two halves without AVX; portable, no intrinsics).
+using Double4 = double __attribute__((vector_size(32)));
+inline Double4 load4(const double* p) {
+  Double4 v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+
+/// A point's position, kind and a vector field's value there, in one cache line: {x, y, z,
+/// kind}, {ux, uy, uz, 0} (the list loops read a neighbour's values from one record).
+struct alignas(64) PackedPoint {
+  double pos[4];
+  double vel[4];
+};
+
+/// Records of the first `count` cloud points with the field (ux, uy, uz): the points after them
+/// keep their records (all are packed where `out` has not the cloud's size; reuse it).
+void pack_points(const Cloud& c, const double* ux, const double* uy, const double* uz,
+                 std::vector<PackedPoint>& out, std::size_t count = kAllRows);
+
 /// The Laplacian of a vector field (ux, uy, uz), one pass over the lists.
+void vector_laplacian(const Cloud& c, const std::uint32_t* rows, const NeighborList& list,
+                      const LatticeConstants& k, const PackedPoint* points, double* lx, double* ly, double* lz,
+                      std::size_t count = kAllRows, bool portable = false);
+/// (`portable`: the one-record-at-a-time loop, which builds without AVX-512 run; the same bits.)
+/// The same with the records packed here (tests; the solver keeps its records between steps).
 void vector_laplacian(const Cloud& c, const std::uint32_t* rows, const NeighborList& list,
                       const LatticeConstants& k, const double* ux, const double* uy, const double* uz, double* lx,
                       double* ly, double* lz, std::size_t count = kAllRows);

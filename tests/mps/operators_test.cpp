@@ -119,6 +119,59 @@ TEST(MpsOperators, LaplacianExactForQuadraticFields) {
   }
 }
 
+TEST(MpsOperators, VectorLaplacianExactForQuadraticFields) {
+  // Lists longer than the support (the solver's wide lists: r_lap + skin) must give the same sums.
+  LatticeFixture f(6, 5, 1.2 * 4.1 * kDp);
+  const LatticeConstants l = lattice_constants(kDp, 4.1 * kDp);
+  const std::size_t n = f.c.size();
+  std::vector<double> ux(n), uy(n), uz(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double x = f.c.x[i], y = f.c.y[i], z = f.c.z[i];
+    ux[i] = 2.0 * x * x + 3.0 * y * y - z * z + x * y;  // lap 8
+    uy[i] = 1.0 + x - 2.0 * y + z;                      // lap 0
+    uz[i] = -x * x + 0.5 * z * z + y * z;               // lap -1
+  }
+  const std::size_t m = f.rows.size();
+  std::vector<double> lx(m), ly(m), lz(m);
+  vector_laplacian(f.c, f.rows.data(), f.list, l, ux.data(), uy.data(), uz.data(), lx.data(), ly.data(), lz.data());
+  for (std::size_t k = 0; k < m; ++k) {
+    EXPECT_NEAR(lx[k], 8.0, 1e-8);
+    EXPECT_NEAR(ly[k], 0.0, 1e-8);
+    EXPECT_NEAR(lz[k], -1.0, 1e-8);
+  }
+}
+
+TEST(MpsOperators, VectorLaplacianSimdAndPortableLoopsGiveTheSameBits) {
+  // A disordered block, every point a row (rows of many lengths, cut by the block's faces), lists
+  // longer than the support: the eight-at-a-time loop (AVX-512 builds) must keep the same pairs
+  // with the same bits as the one-at-a-time loop, and agree with the scalar Laplacian.
+  LatticeFixture f(5, 0, 1.3 * 4.1 * kDp);
+  const std::size_t n = f.c.size();
+  std::uint64_t seed = 12345;
+  auto jitter = [&seed]() {
+    seed = seed * 6364136223846793005ull + 1442695040888963407ull;
+    return (double(seed >> 11) / double(1ull << 53) - 0.5) * 0.4 * kDp;
+  };
+  std::vector<double> ux(n), uy(n), uz(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    f.c.x[i] += jitter(), f.c.y[i] += jitter(), f.c.z[i] += jitter();
+    ux[i] = std::sin(40 * f.c.x[i]) + f.c.y[i], uy[i] = f.c.z[i] * f.c.x[i], uz[i] = std::cos(30 * f.c.y[i]);
+  }
+  f.c.x[7] = f.c.x[8], f.c.y[7] = f.c.y[8], f.c.z[7] = f.c.z[8];  // coincident points: left out
+  const LatticeConstants l = lattice_constants(kDp, 4.1 * kDp);
+  std::vector<PackedPoint> pts;
+  pack_points(f.c, ux.data(), uy.data(), uz.data(), pts);
+  const std::size_t m = f.rows.size();
+  std::vector<double> a(3 * m), b(3 * m), one(m);
+  vector_laplacian(f.c, f.rows.data(), f.list, l, pts.data(), a.data(), a.data() + m, a.data() + 2 * m, kAllRows,
+                   false);
+  vector_laplacian(f.c, f.rows.data(), f.list, l, pts.data(), b.data(), b.data() + m, b.data() + 2 * m, kAllRows,
+                   true);
+  for (std::size_t k = 0; k < 3 * m; ++k) ASSERT_EQ(a[k], b[k]) << "entry " << k;
+  laplacian(f.c, f.rows.data(), f.list, l, ux.data(), one.data());
+  for (std::size_t k = 0; k < m; ++k) EXPECT_NEAR(a[k], one[k], 1e-9 * (1 + std::abs(one[k])));
+}
+
 TEST(MpsOperators, FlatSurfaceAsymmetryMatchesF0) {
   // A half-space block (z <= 0): the top-centre particle has |F| = |F0|.
   Cloud c;
