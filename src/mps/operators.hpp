@@ -65,7 +65,7 @@ void pack_points(const Cloud& c, const double* ux, const double* uy, const doubl
 void vector_laplacian(const Cloud& c, const std::uint32_t* rows, const NeighborList& list,
                       const LatticeConstants& k, const PackedPoint* points, double* lx, double* ly, double* lz,
                       std::size_t count = kAllRows, bool portable = false);
-/// (`portable`: the one-record-at-a-time loop, which builds without AVX-512 run; the same bits.)
+/// (`portable`: the loop of builds without AVX-512; it sums in another order, the same to rounding.)
 /// The same with the records packed here (tests; the solver keeps its records between steps).
 void vector_laplacian(const Cloud& c, const std::uint32_t* rows, const NeighborList& list,
                       const LatticeConstants& k, const double* ux, const double* uy, const double* uz, double* lx,

@@ -3,6 +3,7 @@
 // at a particle whose full support lies inside the lattice (the lattice is symmetric).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "mps/cloud.hpp"
@@ -141,10 +142,11 @@ TEST(MpsOperators, VectorLaplacianExactForQuadraticFields) {
   }
 }
 
-TEST(MpsOperators, VectorLaplacianSimdAndPortableLoopsGiveTheSameBits) {
+TEST(MpsOperators, VectorLaplacianSimdAndPortableLoopsAgree) {
   // A disordered block, every point a row (rows of many lengths, cut by the block's faces), lists
   // longer than the support: the eight-at-a-time loop (AVX-512 builds) must keep the same pairs
-  // with the same bits as the one-at-a-time loop, and agree with the scalar Laplacian.
+  // as the portable loop (they sum in other orders: equal to rounding), and both agree with
+  // the scalar Laplacian of each component.
   LatticeFixture f(5, 0, 1.3 * 4.1 * kDp);
   const std::size_t n = f.c.size();
   std::uint64_t seed = 12345;
@@ -167,9 +169,16 @@ TEST(MpsOperators, VectorLaplacianSimdAndPortableLoopsGiveTheSameBits) {
                    false);
   vector_laplacian(f.c, f.rows.data(), f.list, l, pts.data(), b.data(), b.data() + m, b.data() + 2 * m, kAllRows,
                    true);
-  for (std::size_t k = 0; k < 3 * m; ++k) ASSERT_EQ(a[k], b[k]) << "entry " << k;
-  laplacian(f.c, f.rows.data(), f.list, l, ux.data(), one.data());
-  for (std::size_t k = 0; k < m; ++k) EXPECT_NEAR(a[k], one[k], 1e-9 * (1 + std::abs(one[k])));
+  for (int d = 0; d < 3; ++d) {
+    laplacian(f.c, f.rows.data(), f.list, l, (d == 0 ? ux : d == 1 ? uy : uz).data(), one.data());
+    double scale = 0;
+    for (std::size_t k = 0; k < m; ++k) scale = std::max(scale, std::abs(one[k]));
+    for (std::size_t k = 0; k < m; ++k) {
+      // Rounding of sums of about 300 terms of this size: far below a missing pair's share.
+      EXPECT_NEAR(a[d * m + k], one[k], 1e-12 * scale) << "component " << d << ", row " << k;
+      EXPECT_NEAR(b[d * m + k], one[k], 1e-12 * scale) << "component " << d << ", row " << k;
+    }
+  }
 }
 
 TEST(MpsOperators, FlatSurfaceAsymmetryMatchesF0) {
