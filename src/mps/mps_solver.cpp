@@ -470,11 +470,15 @@ void MpsSolver::short_range_pass(double dt) {
   narrow_.start.resize(nr + 1);
   narrow_.start[0] = 0;
   const double *X = c_.x.data(), *Y = c_.y.data(), *Z = c_.z.data();
+#ifdef MPSPD_SIMD8
   // The records at r*, u* (simd8.hpp): the walls' are the predictor's of this step where it
   // packed them (nothing moves a wall within a step), the fluid's are packed again.
   pack_points(c_, c_.u.data(), c_.v.data(), c_.w.data(), packed_, walls_packed_ ? nf : kAllRows);
-  walls_packed_ = false;
   const PackedPoint* P = packed_.data();
+#else
+  const double *U = c_.u.data(), *V = c_.v.data(), *W = c_.w.data();
+#endif
+  walls_packed_ = false;
   const std::uint8_t* kind = c_.kind.data();
   const std::uint32_t* idx = sr_.index.data();
   std::uint32_t* ncol = narrow_tmp_.data();
@@ -503,6 +507,9 @@ void MpsSolver::short_range_pass(double dt) {
       float* A = aval + b;
       std::uint32_t* N = ncol + b;  // the short list, in place
       const double xi = X[i], yi = Y[i], zi = Z[i];
+#ifndef MPSPD_SIMD8
+      const double ui = U[i], vi = V[i], wi = W[i];
+#endif
       // Dummies take no part in the PPE; wall-wall pairs may be left out (docs/mps.md, "Walls"):
       // bit k of `accept` says whether a neighbour of kind k is a PPE pair of this row (a shift
       // instead of three compares: the loop below is bound by its instruction count).
@@ -562,14 +569,20 @@ void MpsSolver::short_range_pass(double dt) {
       // "Walls"); within one rigid body those terms are zero anyway. Fluid rows: every pair.
       const std::uint32_t div_below = (std::size_t(k) < nf || div_all) ? ~0u : std::uint32_t(nf);
       std::uint32_t ts = 0;
+#ifdef MPSPD_SIMD8
       const Double4 pi = load4(P[i].pos), vi = load4(P[i].vel);
+#endif
       for (std::uint32_t q = 0; q < tn; ++q) {
         const std::uint32_t j = N[q];
+#ifdef MPSPD_SIMD8  // the records are there: two loads from one line
         const Double4 d = load4(P[j].pos) - pi, dv = load4(P[j].vel) - vi;
-        const double dx = d[0], dy = d[1], dz = d[2];
+        const double dx = d[0], dy = d[1], dz = d[2], du = dv[0], dvv = dv[1], dw = dv[2];
+#else
+        const double dx = X[j] - xi, dy = Y[j] - yi, dz = Z[j] - zi, du = U[j] - ui, dvv = V[j] - vi, dw = W[j] - wi;
+#endif
         const double r2 = squared_length(dx, dy, dz);
         SR[ts] = r2, SX[ts] = dx, SY[ts] = dy, SZ[ts] = dz;
-        const double su = dv[0] * dx + dv[1] * dy + dv[2] * dz;
+        const double su = du * dx + dvv * dy + dw * dz;
         SU[ts] = j < div_below ? su : 0.0;
         ts += std::uint32_t(r2 != 0.0);  // coincident points carry no direction
       }
