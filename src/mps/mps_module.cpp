@@ -197,7 +197,7 @@ std::unique_ptr<MpsSolver> build_mps_solver(const ConfigNode& f, const GlobalSet
     for (std::size_t k = 0; k < pts.size(); ++k) pts[k] = wall_pts[grid.sorted()[k]], lay[k] = wall_layer[grid.sorted()[k]];
     wall_pts.swap(pts), wall_layer.swap(lay);
   }
-  s->add_walls(wall_pts, wall_layer);
+  s->add_walls(wall_pts, wall_layer, true);
   s->add_fluid(kept);
   s->fluid().set_spacing(dp);
   s->walls().set_spacing(dp);

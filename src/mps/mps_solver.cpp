@@ -82,7 +82,8 @@ void MpsSolver::add_fluid(const std::vector<Vec3>& pts) {
   for (const Vec3& q : pts) fluid_.append(q);
 }
 
-void MpsSolver::add_walls(const std::vector<Vec3>& pts, const std::vector<int>& layer) {
+void MpsSolver::add_walls(const std::vector<Vec3>& pts, const std::vector<int>& layer, bool in_cell_order) {
+  if (in_cell_order && walls_.size() == 0) cell_ordered_walls_ = pts.size();
   for (std::size_t k = 0; k < pts.size(); ++k) {
     const std::size_t i = walls_.append(pts[k]);
     walls_.integer(w_layer_)[i] = layer[k];
@@ -195,6 +196,7 @@ void MpsSolver::ensure_lists(PhaseTimers& timers) {
     wide_.start[k + 1] = wide_.start[k] + (k < nf ? ff_.count(k) + fw_.count(k)
                                                   : wf_.count(k - nf) + ww_.count(ww_row_[rows_[k] - nf]));
   wide_.index.resize(wide_.start[nr]);
+  const std::uint32_t ordered = std::uint32_t(std::min(cell_ordered_walls_, nw));
 #pragma omp parallel for schedule(dynamic, 256)
   for (std::int64_t k = 0; k < std::int64_t(nr); ++k) {
     std::uint32_t* dst = wide_.index.data() + wide_.start[k];
@@ -203,9 +205,22 @@ void MpsSolver::ensure_lists(PhaseTimers& timers) {
     std::uint32_t* mid = std::copy(a.index.begin() + a.start[ka], a.index.begin() + a.start[ka + 1], dst);
     if (std::size_t(k) < nf) {
       sort_nearly_sorted(dst, mid);  // sorted unless particles changed cells since the sort
+      // The walls put in cell order (the case's rigid walls, indices below cell_ordered_walls_)
+      // come out of the search nearly sorted; the ones appended later (a coupled structure's)
+      // come in the grid's cell order, far from their index order: an insertion sort of the
+      // mixed part spent its budget of moves before it gave up (12 % of the coupled default
+      // case). They are set apart, sorted alone, and follow the others (larger indices).
+      static thread_local std::vector<std::uint32_t> later;
+      later.clear();
       std::uint32_t* end = mid;
-      for (std::uint32_t e = fw_.start[k]; e < fw_.start[k + 1]; ++e) *end++ = std::uint32_t(nf) + fw_.index[e];
+      for (std::uint32_t e = fw_.start[k]; e < fw_.start[k + 1]; ++e) {
+        const std::uint32_t w = fw_.index[e];
+        if (w < ordered) *end++ = std::uint32_t(nf) + w;
+        else later.push_back(std::uint32_t(nf) + w);
+      }
       sort_nearly_sorted(mid, end);  // sorted where the walls are in the wall grid's order
+      sort_nearly_sorted(later.data(), later.data() + later.size());
+      end = std::copy(later.begin(), later.end(), end);
     } else {
       const std::size_t r = ww_row_[rows_[k] - nf];
       for (std::uint32_t e = ww_.start[r]; e < ww_.start[r + 1]; ++e) *mid++ = std::uint32_t(nf) + ww_.index[e];

@@ -96,7 +96,9 @@ class MpsSolver {
   void add_fluid(const std::vector<Vec3>& points);
   /// Appends wall particles; layer 1 (next to the fluid) are wall particles in the PPE,
   /// deeper layers dummy particles.
-  void add_walls(const std::vector<Vec3>& points, const std::vector<int>& layer);
+  /// `in_cell_order`: the first walls added, already in the cell order of a grid over their own box
+  /// (mps_module.cpp); the list builds then keep their part of a row apart from later walls'.
+  void add_walls(const std::vector<Vec3>& points, const std::vector<int>& layer, bool in_cell_order = false);
 
   /// Derived data from the fields (dummy pressure sources, search box). Call after the
   /// particles are in place and again after a restart loaded the fields.
@@ -162,7 +164,8 @@ class MpsSolver {
   NeighborList sr_, wws_;  // wws_: the same view of ww_ (rows of ww_row_), kept with ww_
   std::vector<std::uint32_t> sr_tmp_;
   std::vector<PackedPoint> packed_;  // positions, kinds, velocities (viscosity: r^n; short-range pass: r*)
-  bool walls_packed_ = false;         // packed_ holds this step's wall records (the predictor's)
+  bool walls_packed_ = false;
+  std::size_t cell_ordered_walls_ = 0;  // walls [0, this) were added in cell order (add_walls)         // packed_ holds this step's wall records (the predictor's)
   std::vector<double> lx_, ly_, lz_, pnd_, fmag_, div_, rhs_, sol_, gx_, gy_, gz_, us_, vs_, ws_;
   std::vector<std::int32_t> unknown_of_point_, src_;
   std::vector<std::uint8_t> dirichlet_, wet_;
