@@ -4,7 +4,7 @@ name: hydrostatic_tank
 description: Still water 0.3 m deep in a closed 0.2 x 0.2 x 0.4 m tank (MPS fluid)
 domain: {min: [-0.05, -0.05, -0.05], max: [0.25, 0.25, 0.45]}
 gravity: [0, 0, -9.81]
-time: {end: 0.6, cfl: 0.5, dt_max: 2.0e-3}
+time: {end: 1.5, cfl: 0.5, dt_max: 2.0e-3}
 output: {interval: 0.1, probe_interval: 0.004}
 fluid:
   spacing: 0.01
@@ -20,6 +20,12 @@ fluid:
   # differences: p_bottom over t >= 0.3 s is -1.9 % with jacobi, -5.2 % with twolevel (both solved
   # to 1e-6; docs/validation.md, "Still water in a tank").
   ppe: {gamma: 0.01, tolerance: 1.0e-6, preconditioner: jacobi}
+  # Fluid-fluid collision distance 0.8 dp (solver default 0.5): at 0.5 the free surface's corners
+  # pack into clumps from about 0.2 s (n up to 12 n0 by 0.8 s) that sink through the water, and the
+  # tank collapses between 0.62 and 0.97 s (particles leave through the floor) with every variant
+  # tried (gradient, dt, gamma, clamp, wall pressure); at 0.8 it stays still to 2 s (docs/mps.md,
+  # "Collision distance and thin sheets"). End 1.5 s: the average is taken over the second half.
+  collision: {distance: 0.8, wall_distance: 0.5}
   escape: stop
 probes:
   - {name: p_bottom, kind: field, body: fluid, field: pressure, at: [0.1, 0.1, 0.02]}
