@@ -19,6 +19,7 @@ MpsParams read_mps_params(const ConfigNode& f, const GlobalSettings& g) {
   p.re_pnd = f.positive("re_pnd", 2.01);
   p.re_lap = f.positive("re_lap", 4.1);
   p.clamp_negative_pressure = f.get<bool>("clamp_negative_pressure", true);
+  p.portable_loops = f.get<bool>("portable_loops", false);
   if (auto c = f.find("collision")) {
     p.collision_distance = c->get<double>("distance", 0.5);
     p.restitution = c->get<double>("restitution", 0.2);

@@ -476,6 +476,7 @@ void MpsSolver::short_range_pass(double dt) {
   const double coef = 2.0 * kDim / (kl_.n0 * kl_.lambda);
   const double shift = prm_.density * prm_.compressibility / (dt * dt);
   const bool wall_wall = prm_.wall_wall_coupling, div_all = prm_.wall_divergence_all;
+  [[maybe_unused]] const bool simd8 = !prm_.portable_loops;
   const std::size_t cap = sr_.index.size();
   narrow_tmp_.resize(cap);
   a_.col.resize(cap);
@@ -564,7 +565,8 @@ void MpsSolver::short_range_pass(double dt) {
 #endif
       auto run = [&](std::uint32_t q, std::uint32_t end) {
 #ifdef MPSPD_SIMD8
-        for (; q + 8 <= end; q += 8) filter8(q);
+        if (simd8)
+          for (; q + 8 <= end; q += 8) filter8(q);
 #endif
         for (; q < end; ++q) filter(q);
       };
@@ -765,7 +767,8 @@ void MpsSolver::step(double dt, PhaseTimers& timers) {
     if (nu > 0) {
       pack_points(c_, c_.u.data(), c_.v.data(), c_.w.data(), packed_);
       walls_packed_ = true;
-      vector_laplacian(c_, rows_.data(), wide_, kl_, packed_.data(), lx_.data(), ly_.data(), lz_.data(), nf);
+      vector_laplacian(c_, rows_.data(), wide_, kl_, packed_.data(), lx_.data(), ly_.data(), lz_.data(), nf,
+                       prm_.portable_loops);
     } else
       std::fill(lx_.begin(), lx_.end(), 0.0), std::fill(ly_.begin(), ly_.end(), 0.0),
           std::fill(lz_.begin(), lz_.end(), 0.0);

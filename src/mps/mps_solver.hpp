@@ -40,6 +40,7 @@ struct MpsParams {
   int coarse_interval = 1;        // steps between coarse factorisations of the two-level preconditioner
   bool clamp_negative_pressure = true;  // the gradient sees max(p, 0)
   bool difference_gradient = false;     // Koshizuka's p_j - p_min instead of p_j + p_i
+  bool portable_loops = false;          // the scalar list loops even where the build has AVX-512 (a check)
   bool wall_wall_coupling = true;       // wall-wall pairs in the PPE Laplacian
   bool wall_divergence_all = false;     // wall rows' div u* also over wall/dummy pairs (else fluid pairs only)
   double collision_distance = 0.5;      // in dp, fluid-fluid pairs; 0 = none

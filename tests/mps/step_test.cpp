@@ -173,6 +173,39 @@ fluid:
   for (std::size_t i = 0; i < a.size(); ++i) ASSERT_EQ(a[i], b[i]) << i;
 }
 
+TEST(MpsStep, Avx512AndPortableListLoopsAgree) {
+  // The collapsing column with the eight-entry AVX-512 loops (where the build has them) and with
+  // `portable_loops`: without viscosity the short-range pass must keep the same pairs with the
+  // same bits (the same run to the last bit); with it, the viscosity sums in another order
+  // (the same to rounding, which 25 steps of a collapse leave far below 1e-9 m).
+  auto run = [](bool portable, const char* viscosity, std::vector<double>& out) {
+    const std::string text = std::string(R"(
+fluid:
+  spacing: 0.02
+  regions: [{box: {min: [0, 0, 0], max: [0.1, 0.2, 0.2]}}]
+  walls: [{tank: {min: [0, 0, 0], max: [0.3, 0.2, 0.3], open_top: true}, layers: 3}]
+  ppe: {tolerance: 1.0e-8}
+  viscosity: )") + viscosity + "\n  portable_loops: " + (portable ? "true" : "false") + "\n";
+    auto file = CaseFile::from_string(text);
+    auto s = build_mps_solver(file->root().child("fluid"), settings({{-0.1, -0.1, -0.1}, {0.4, 0.3, 0.4}}));
+    s->initialize();
+    PhaseTimers t;
+    for (int k = 0; k < 25; ++k) s->step(2e-3, t);
+    const ParticleSet& f = s->fluid();
+    out.assign(f.x(), f.x() + f.size());
+    out.insert(out.end(), f.z(), f.z() + f.size());
+  };
+  std::vector<double> a, b;
+  run(false, "0", a);
+  run(true, "0", b);
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) ASSERT_EQ(a[i], b[i]) << i;
+  run(false, "8.9e-2", a);  // a viscosity that moves the particles measurably in 25 steps
+  run(true, "8.9e-2", b);
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) EXPECT_NEAR(a[i], b[i], 1e-9) << i;
+}
+
 TEST(MpsStep, RemovedParticlesLeaveTheOthersUntouched) {
   // A few particles far above the tank, outside the domain, touching nothing: removed after the
   // first step. The rest must move exactly as in a run without them (the cached wall-wall lists
