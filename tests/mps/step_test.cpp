@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <sstream>
 #include <string>
 
@@ -23,6 +24,24 @@ GlobalSettings settings(const Aabb& domain) {
   GlobalSettings g;
   g.domain = domain;
   return g;
+}
+
+// Builds the solver of a `fluid:` section, runs `steps` steps of dt 2 ms, and keeps the fluid's x
+// and z coordinates (x of every particle, then z) with the solver.
+struct SteppedRun {
+  std::unique_ptr<MpsSolver> solver;
+  std::vector<double> xz;
+};
+SteppedRun run_steps(const std::string& text, const Aabb& domain, int steps) {
+  auto file = CaseFile::from_string(text);
+  SteppedRun r{build_mps_solver(file->root().child("fluid"), settings(domain)), {}};
+  r.solver->initialize();
+  PhaseTimers t;
+  for (int k = 0; k < steps; ++k) r.solver->step(2e-3, t);
+  const ParticleSet& f = r.solver->fluid();
+  r.xz.assign(f.x(), f.x() + f.size());
+  r.xz.insert(r.xz.end(), f.z(), f.z() + f.size());
+  return r;
 }
 
 const char* kTank = R"(
@@ -186,14 +205,7 @@ fluid:
   walls: [{tank: {min: [0, 0, 0], max: [0.3, 0.2, 0.3], open_top: true}, layers: 3}]
   ppe: {tolerance: 1.0e-8}
   viscosity: )") + viscosity + "\n  portable_loops: " + (portable ? "true" : "false") + "\n";
-    auto file = CaseFile::from_string(text);
-    auto s = build_mps_solver(file->root().child("fluid"), settings({{-0.1, -0.1, -0.1}, {0.4, 0.3, 0.4}}));
-    s->initialize();
-    PhaseTimers t;
-    for (int k = 0; k < 25; ++k) s->step(2e-3, t);
-    const ParticleSet& f = s->fluid();
-    out.assign(f.x(), f.x() + f.size());
-    out.insert(out.end(), f.z(), f.z() + f.size());
+    out = run_steps(text, {{-0.1, -0.1, -0.1}, {0.4, 0.3, 0.4}}, 25).xz;
   };
   std::vector<double> a, b;
   run(false, "0", a);
@@ -219,15 +231,9 @@ fluid:
   neighbour_skin: 1.0
 )";
     text.replace(text.find("EXTRA"), 5, extra ? ", {box: {min: [0.2, 0.1, 0.6], max: [0.24, 0.14, 0.64]}}" : "");
-    auto file = CaseFile::from_string(text);
-    auto s = build_mps_solver(file->root().child("fluid"), settings({{-0.1, -0.1, -0.1}, {0.4, 0.3, 0.5}}));
-    s->initialize();
-    PhaseTimers t;
-    for (int k = 0; k < 12; ++k) s->step(2e-3, t);
-    const ParticleSet& f = s->fluid();
-    out.assign(f.x(), f.x() + f.size());
-    out.insert(out.end(), f.z(), f.z() + f.size());
-    return s->totals().removed;
+    SteppedRun r = run_steps(text, {{-0.1, -0.1, -0.1}, {0.4, 0.3, 0.5}}, 12);
+    out = std::move(r.xz);
+    return r.solver->totals().removed;
   };
   std::vector<double> a, b;
   EXPECT_EQ(run(false, a), 0);
