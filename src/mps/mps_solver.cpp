@@ -208,8 +208,9 @@ void MpsSolver::ensure_lists(PhaseTimers& timers) {
       // The walls put in cell order (the case's rigid walls, indices below cell_ordered_walls_)
       // come out of the search nearly sorted; the ones appended later (a coupled structure's)
       // come in the grid's cell order, far from their index order: an insertion sort of the
-      // mixed part spent its budget of moves before it gave up (12 % of the coupled default
-      // case). They are set apart, sorted alone, and follow the others (larger indices).
+      // mixed part often spent its budget of moves before it gave up for std::sort (the coupled
+      // default case, docs/performance.md). They are set apart, sorted alone, and follow the
+      // others (their indices are larger).
       static thread_local std::vector<std::uint32_t> later;
       later.clear();
       std::uint32_t* end = mid;

@@ -165,8 +165,8 @@ class MpsSolver {
   NeighborList sr_, wws_;  // wws_: the same view of ww_ (rows of ww_row_), kept with ww_
   std::vector<std::uint32_t> sr_tmp_;
   std::vector<PackedPoint> packed_;  // positions, kinds, velocities (viscosity: r^n; short-range pass: r*)
-  bool walls_packed_ = false;
-  std::size_t cell_ordered_walls_ = 0;  // walls [0, this) were added in cell order (add_walls)         // packed_ holds this step's wall records (the predictor's)
+  bool walls_packed_ = false;           // packed_ holds this step's wall records (the predictor's)
+  std::size_t cell_ordered_walls_ = 0;  // walls [0, this) were added in cell order (add_walls)
   std::vector<double> lx_, ly_, lz_, pnd_, fmag_, div_, rhs_, sol_, gx_, gy_, gz_, us_, vs_, ws_;
   std::vector<std::int32_t> unknown_of_point_, src_;
   std::vector<std::uint8_t> dirichlet_, wet_;
