@@ -768,7 +768,7 @@ void MpsSolver::step(double dt, PhaseTimers& timers) {
     if (nu > 0) {
       pack_points(c_, c_.u.data(), c_.v.data(), c_.w.data(), packed_);
       walls_packed_ = true;
-      vector_laplacian(c_, rows_.data(), wide_, kl_, packed_.data(), lx_.data(), ly_.data(), lz_.data(), nf,
+      vector_laplacian(rows_.data(), wide_, kl_, packed_.data(), lx_.data(), ly_.data(), lz_.data(), nf,
                        prm_.portable_loops);
     } else
       std::fill(lx_.begin(), lx_.end(), 0.0), std::fill(ly_.begin(), ly_.end(), 0.0),

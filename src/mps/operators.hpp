@@ -62,9 +62,9 @@ void pack_points(const Cloud& c, const double* ux, const double* uy, const doubl
                  std::vector<PackedPoint>& out, std::size_t count = kAllRows);
 
 /// The Laplacian of a vector field (ux, uy, uz), one pass over the lists.
-void vector_laplacian(const Cloud& c, const std::uint32_t* rows, const NeighborList& list,
-                      const LatticeConstants& k, const PackedPoint* points, double* lx, double* ly, double* lz,
-                      std::size_t count = kAllRows, bool portable = false);
+void vector_laplacian(const std::uint32_t* rows, const NeighborList& list, const LatticeConstants& k,
+                      const PackedPoint* points, double* lx, double* ly, double* lz, std::size_t count = kAllRows,
+                      bool portable = false);
 /// (`portable`: the loop of builds without AVX-512; it sums in another order, the same to rounding.)
 /// The same with the records packed here (tests; the solver keeps its records between steps).
 void vector_laplacian(const Cloud& c, const std::uint32_t* rows, const NeighborList& list,

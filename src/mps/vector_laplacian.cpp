@@ -114,10 +114,8 @@ void laplacian_rows_portable(const std::uint32_t* rows, const NeighborList& list
 }
 }  // namespace
 
-void vector_laplacian(const Cloud& c, const std::uint32_t* rows, const NeighborList& list,
-                      const LatticeConstants& kc, const PackedPoint* pts, double* lx, double* ly, double* lz,
-                      std::size_t count, bool portable) {
-  (void)c;
+void vector_laplacian(const std::uint32_t* rows, const NeighborList& list, const LatticeConstants& kc,
+                      const PackedPoint* pts, double* lx, double* ly, double* lz, std::size_t count, bool portable) {
   const std::int64_t n = std::int64_t(std::min(count, list.queries()));
   const double scale = 2.0 * kDim / (kc.n0 * kc.lambda);
 #ifdef MPSPD_SIMD8
@@ -132,7 +130,7 @@ void vector_laplacian(const Cloud& c, const std::uint32_t* rows, const NeighborL
                       double* ly, double* lz, std::size_t count) {
   std::vector<PackedPoint> pts;
   pack_points(c, ux, uy, uz, pts);
-  vector_laplacian(c, rows, list, kc, pts.data(), lx, ly, lz, count);
+  vector_laplacian(rows, list, kc, pts.data(), lx, ly, lz, count);
 }
 
 }  // namespace mpspd::mps

@@ -165,9 +165,9 @@ TEST(MpsOperators, VectorLaplacianSimdAndPortableLoopsAgree) {
   pack_points(f.c, ux.data(), uy.data(), uz.data(), pts);
   const std::size_t m = f.rows.size();
   std::vector<double> a(3 * m), b(3 * m), one(m);
-  vector_laplacian(f.c, f.rows.data(), f.list, l, pts.data(), a.data(), a.data() + m, a.data() + 2 * m, kAllRows,
+  vector_laplacian(f.rows.data(), f.list, l, pts.data(), a.data(), a.data() + m, a.data() + 2 * m, kAllRows,
                    false);
-  vector_laplacian(f.c, f.rows.data(), f.list, l, pts.data(), b.data(), b.data() + m, b.data() + 2 * m, kAllRows,
+  vector_laplacian(f.rows.data(), f.list, l, pts.data(), b.data(), b.data() + m, b.data() + 2 * m, kAllRows,
                    true);
   for (int d = 0; d < 3; ++d) {
     laplacian(f.c, f.rows.data(), f.list, l, (d == 0 ? ux : d == 1 ? uy : uz).data(), one.data());
